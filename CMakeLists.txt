@@ -34,6 +34,7 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 set(QRECOVER_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(can)
+add_subdirectory(spi)
 add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(config)

@@ -11,6 +11,9 @@ add_subdirectory(esc_bench)
 add_subdirectory(command)
 add_subdirectory(can)
 add_subdirectory(core)
+add_subdirectory(spi)
+add_subdirectory(plant)
+add_subdirectory(estimation)
 
 # The code is formatted as .clang-format says.
 add_test(NAME clang_format COMMAND ${CMAKE_SOURCE_DIR}/tools/check-format)

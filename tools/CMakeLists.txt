@@ -1,5 +1,6 @@
 # tools/: bench tools, the plant emulator, benchmarks and their results file.
 add_subdirectory(bench_results)
 add_subdirectory(qrecoverctl)
+add_subdirectory(plant)
 add_subdirectory(emulator)
 add_subdirectory(esc_bench)

@@ -8,3 +8,5 @@ target_link_libraries(qrecover_emulator PUBLIC qrecover_dronecan)
 add_executable(qrecover-emu qrecover_emu_main.cpp)
 qrecover_target_defaults(qrecover-emu)
 target_link_libraries(qrecover-emu PRIVATE qrecover_emulator qrecover_can qrecover_config)
+
+add_subdirectory(imu)

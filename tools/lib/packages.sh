@@ -4,7 +4,7 @@
 # Build and unit tests.
 QRECOVER_BUILD_PACKAGES=(
   cmake g++ make pkg-config git clang-format
-  libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev
+  libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev libfuse3-dev
   cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev
 )
 # The test VM (tools/vm-run) and what runs inside it.
