@@ -73,10 +73,26 @@ struct Loop {
 struct Imu {
   std::string spi_device;
   int spi_speed_hz;
-  int spi_mode;  // SPI mode 0 or 3
-  int odr_hz;    // output data rate of gyro and accelerometer
+  int spi_mode;                             // SPI mode 0 or 3
+  int odr_hz;                               // output data rate of gyro and accelerometer
+  std::array<double, 3> rotation_deg;       // sensor axes in the body: roll, pitch, yaw
+  std::array<double, 3> lever_arm_m;        // sensor position from the centre of mass, body
+  std::array<double, 3> accel_offset_m_s2;  // sensor axes
+  std::array<double, 3> accel_scale;        // sensor axes
+  double gyro_calibration_s;                // at rest, before the first arming
 
   bool operator==(const Imu&) const = default;
+};
+
+// The attitude estimator.
+struct Estimator {
+  double kp;                // [1/s]
+  double ki;                // [1/s^2]
+  double accel_gate_g;      // [g]
+  double boost_kp;          // [1/s]
+  double boost_duration_s;  // [s]
+
+  bool operator==(const Estimator&) const = default;
 };
 
 // The local control socket.
@@ -94,6 +110,7 @@ struct Config {
   Esc esc;
   Loop loop;
   Imu imu;
+  Estimator estimator;
   Command command;
 
   bool operator==(const Config&) const = default;

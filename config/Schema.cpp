@@ -29,7 +29,10 @@ const std::vector<SectionSpec>& sections() {
        "The four ESCs. Arrays are indexed by motor: motor 1 at index 0 (numbering: see\n"
        "[airframe])."},
       {"loop", "The hard-real-time control loop and its threads."},
-      {"imu", "The ICM-42688-P inertial measurement unit on Linux spidev."},
+      {"imu",
+       "The ICM-42688-P inertial measurement unit on Linux spidev, its mounting and\n"
+       "calibration."},
+      {"estimator", "The attitude estimator (a quaternion complementary filter of Mahony type)."},
       {"command", "The local control socket."},
   };
   return kSections;
@@ -123,6 +126,37 @@ const std::vector<KeySpec>& schema() {
       {"imu", "odr_hz", "Hz", IntegerSet{{1000, 2000, 4000, 8000}}, integerValue(1000),
        "Output data rate of the gyroscope and the accelerometer.",
        bind<&Config::imu, &Imu::odr_hz>()},
+      {"imu", "rotation_deg", "deg", FloatRange{-180.0, 180.0}, floatArray({0.0, 0.0, 0.0}),
+       "Sensor axes in the body frame: body_from_sensor = Rz(yaw) Ry(pitch) Rx(roll).",
+       bind<&Config::imu, &Imu::rotation_deg>()},
+      {"imu", "lever_arm_m", "m", FloatRange{-0.5, 0.5}, floatArray({0.0, 0.0, 0.0}),
+       "Position of the sensor relative to the centre of mass, in the body frame (FRD).",
+       bind<&Config::imu, &Imu::lever_arm_m>()},
+      {"imu", "accel_offset_m_s2", "m/s^2", FloatRange{-5.0, 5.0}, floatArray({0.0, 0.0, 0.0}),
+       "Accelerometer offset in the sensor's axes, subtracted before the scale (calibration).",
+       bind<&Config::imu, &Imu::accel_offset_m_s2>()},
+      {"imu", "accel_scale", "", FloatRange{0.8, 1.2}, floatArray({1.0, 1.0, 1.0}),
+       "Accelerometer scale per sensor axis, applied after the offset (calibration).",
+       bind<&Config::imu, &Imu::accel_scale>()},
+      {"imu", "gyro_calibration_s", "s", FloatRange{0.2, 10.0}, floatValue(1.0),
+       "Time at rest over which the gyro bias is measured before the first arming.",
+       bind<&Config::imu, &Imu::gyro_calibration_s>()},
+
+      // [estimator]
+      {"estimator", "kp", "1/s", FloatRange{0.0, 20.0}, floatValue(1.0),
+       "Proportional gain of the attitude filter's accelerometer correction.",
+       bind<&Config::estimator, &Estimator::kp>()},
+      {"estimator", "ki", "1/s^2", FloatRange{0.0, 5.0}, floatValue(0.05),
+       "Integral gain of the gyro bias estimate.", bind<&Config::estimator, &Estimator::ki>()},
+      {"estimator", "accel_gate_g", "g", FloatRange{0.01, 0.5}, floatValue(0.1),
+       "Accelerometer used only within this of 1 g, unclipped and with no collision flagged.",
+       bind<&Config::estimator, &Estimator::accel_gate_g>()},
+      {"estimator", "boost_kp", "1/s", FloatRange{0.0, 50.0}, floatValue(10.0),
+       "Proportional gain after a long accelerometer outage (an impact), to re-converge fast.",
+       bind<&Config::estimator, &Estimator::boost_kp>()},
+      {"estimator", "boost_duration_s", "s", FloatRange{0.0, 5.0}, floatValue(0.5),
+       "How long the boosted gain lasts once the accelerometer is accepted again.",
+       bind<&Config::estimator, &Estimator::boost_duration_s>()},
 
       // [command]
       {"command", "socket_path", "",
