@@ -1,4 +1,8 @@
-# estimation/: attitude estimation and collision detection, pure (no I/O,
-# clocks or allocation in step functions). Filled by the IMU issue.
-add_library(qrecover_estimation INTERFACE)
-target_link_libraries(qrecover_estimation INTERFACE Eigen3::Eigen)
+# estimation/: attitude estimation and IMU calibration, pure (no I/O, clocks
+# or allocation in step functions). The collision detector joins later.
+add_library(qrecover_estimation STATIC
+  AttitudeEstimator.cpp
+  GyroBiasCalibrator.cpp
+  ImuMounting.cpp)
+qrecover_target_defaults(qrecover_estimation)
+target_link_libraries(qrecover_estimation PUBLIC Eigen3::Eigen)

@@ -3,9 +3,8 @@
 //
 // Frames (the whole project): world NED (x north, y east, z down), body FRD (x forward, y right,
 // z down); attitudes are unit quaternions world_from_body (Hamilton, w x y z), as PX4.
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 namespace qrecover::estimation {
 

@@ -1,0 +1,176 @@
+#include "estimation/AttitudeEstimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qrecover::estimation {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+
+/// exp of a pure quaternion (0, v): the rotation by the angle 2|v| about v. Exact for a rate
+/// constant over the step, so no coning error from the integration of one step.
+Eigen::Quaterniond expPure(const Eigen::Vector3d& v) noexcept {
+  const double angle = v.norm();
+  // sin(a)/a by its Taylor series where dividing would lose digits.
+  const double sinc = angle < 1e-4 ? 1.0 - angle * angle / 6.0 : std::sin(angle) / angle;
+  const Eigen::Vector3d xyz = sinc * v;
+  return {std::cos(angle), xyz.x(), xyz.y(), xyz.z()};
+}
+
+std::int64_t secondsToNs(double s) noexcept {
+  return static_cast<std::int64_t>(std::llround(s * kNsPerS));
+}
+
+}  // namespace
+
+Eigen::Quaterniond levelAttitudeFromSpecificForce(const Eigen::Vector3d& specific_force) noexcept {
+  // At rest f_body = R^T (0, 0, -g) with R = Ry(pitch) Rx(roll):
+  // f = g (sin(pitch), -sin(roll) cos(pitch), -cos(roll) cos(pitch)).
+  const Eigen::Vector3d& f = specific_force;
+  const double roll = std::atan2(-f.y(), -f.z());
+  const double pitch = std::atan2(f.x(), std::hypot(f.y(), f.z()));
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+  return q.normalized();
+}
+
+AttitudeEstimator::AttitudeEstimator(const AttitudeEstimatorConfig& config) noexcept
+    : config_(config) {}
+
+void AttitudeEstimator::reset(const Eigen::Quaterniond& q_world_from_body,
+                              const Eigen::Vector3d& gyro_bias_rad_s) noexcept {
+  const double norm = q_world_from_body.norm();
+  estimate_.q_world_from_body = std::isfinite(norm) && norm > 0.0 ? q_world_from_body.normalized()
+                                                                  : Eigen::Quaterniond::Identity();
+  const double limit = config_.gyro_bias_limit_rad_s;
+  estimate_.gyro_bias_rad_s =
+      gyro_bias_rad_s.allFinite()
+          ? Eigen::Vector3d(gyro_bias_rad_s.cwiseMax(-limit).cwiseMin(limit))
+          : Eigen::Vector3d::Zero();
+  estimate_.initialised = true;
+  have_time_ = false;
+  boost_until_ns_ = 0;
+  boost_armed_ = false;
+  init_accel_sum_m_s2_.setZero();
+  init_count_ = 0;
+}
+
+const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
+                                                  bool collision_flagged) noexcept {
+  AttitudeEstimate& e = estimate_;
+  ++e.samples;
+  e.accel_clipped = sample.accel_clipped;
+  e.gyro_clipped = sample.gyro_clipped;
+  e.accel_fused = false;
+  e.boosted = false;
+  if (sample.accel_clipped) {
+    ++e.accel_clipped_samples;
+  }
+  if (sample.gyro_clipped) {
+    ++e.gyro_clipped_samples;
+    // A clipped rate integrates to a wrong attitude: pull it back fast once the accelerometer
+    // is trusted again.
+    boost_armed_ = true;
+  }
+  // REFERENCE.md §2: the accelerometer measures gravity only when it reads about 1 g. A NaN
+  // fails the comparison and is rejected too.
+  const double deviation_m_s2 = std::abs(sample.accel_m_s2.norm() - kGravity_m_s2);
+  const bool accel_usable = deviation_m_s2 < config_.accel_gate_g * kGravity_m_s2 &&
+                            !sample.accel_clipped && !collision_flagged;
+  if (!accel_usable) {
+    ++e.accel_rejected_samples;
+  }
+
+  if (!e.initialised) {
+    initialiseFrom(sample, accel_usable);
+  } else if (!have_time_) {
+    // The first sample after a reset only sets the time reference: there is no step yet.
+    have_time_ = true;
+    e.time_ns = sample.time_ns;
+    last_fused_ns_ = sample.time_ns;
+  } else if (sample.time_ns <= e.time_ns || !sample.gyro_rad_s.allFinite()) {
+    // A repeated, out-of-order or invalid sample has no step to integrate; the reference time
+    // stays where it was, so the next good sample integrates the whole interval.
+    ++e.time_faults;
+  } else {
+    double dt_s = static_cast<double>(sample.time_ns - e.time_ns) / kNsPerS;
+    if (dt_s > config_.max_dt_s) {
+      ++e.time_gaps;
+      dt_s = config_.max_dt_s;
+      boost_armed_ = true;
+    }
+    e.time_ns = sample.time_ns;
+    integrate(sample, accel_usable, dt_s);
+  }
+  refreshOutputs(sample);
+  return e;
+}
+
+void AttitudeEstimator::initialiseFrom(const ImuSample& sample, bool accel_usable) noexcept {
+  if (!accel_usable) {
+    return;
+  }
+  init_accel_sum_m_s2_ += sample.accel_m_s2;
+  ++init_count_;
+  if (init_count_ < std::max<std::uint32_t>(config_.init_samples, 1U)) {
+    return;
+  }
+  estimate_.q_world_from_body = levelAttitudeFromSpecificForce(init_accel_sum_m_s2_);
+  estimate_.initialised = true;
+  estimate_.time_ns = sample.time_ns;
+  have_time_ = true;
+  last_fused_ns_ = sample.time_ns;
+  init_accel_sum_m_s2_.setZero();
+  init_count_ = 0;
+}
+
+void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
+                                  double dt_s) noexcept {
+  AttitudeEstimate& e = estimate_;
+  const std::int64_t now_ns = sample.time_ns;
+  Eigen::Vector3d correction_rad_s = Eigen::Vector3d::Zero();
+  if (accel_usable) {
+    if (boost_armed_ || now_ns - last_fused_ns_ > secondsToNs(config_.boost_after_rejection_s)) {
+      boost_until_ns_ = now_ns + secondsToNs(config_.boost_duration_s);
+      boost_armed_ = false;
+    }
+    e.boosted = now_ns < boost_until_ns_;
+    // Mahony: the measured and the estimated direction of the specific force at rest, in body.
+    // Their cross product is the tilt error; a rotation about it moves the estimate toward the
+    // measurement. It lies in the plane normal to the estimated vertical, i.e. about a horizontal
+    // world axis, so it never changes yaw.
+    const Eigen::Vector3d measured = sample.accel_m_s2.normalized();
+    const Eigen::Vector3d estimated =
+        e.q_world_from_body.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
+    const Eigen::Vector3d tilt_error = measured.cross(estimated);
+    const double error_angle_rad = std::atan2(tilt_error.norm(), measured.dot(estimated));
+    // The bias learns from small steady errors only, never from a transient or a boost.
+    if (!e.boosted && error_angle_rad < config_.bias_learn_max_error_rad) {
+      const double limit = config_.gyro_bias_limit_rad_s;
+      e.gyro_bias_rad_s =
+          (e.gyro_bias_rad_s - config_.ki * dt_s * tilt_error).cwiseMax(-limit).cwiseMin(limit);
+    }
+    correction_rad_s = (e.boosted ? config_.boost_kp : config_.kp) * tilt_error;
+    e.accel_fused = true;
+    last_fused_ns_ = now_ns;
+  }
+  const Eigen::Vector3d omega_rad_s = sample.gyro_rad_s - e.gyro_bias_rad_s + correction_rad_s;
+  // q' = q (x) (0, w/2): the exact step for a body rate constant over dt.
+  e.q_world_from_body = (e.q_world_from_body * expPure(0.5 * dt_s * omega_rad_s)).normalized();
+}
+
+void AttitudeEstimator::refreshOutputs(const ImuSample& sample) noexcept {
+  // A non-finite reading keeps the last output rather than spread a NaN downstream.
+  AttitudeEstimate& e = estimate_;
+  if (sample.gyro_rad_s.allFinite()) {
+    e.rate_rad_s = sample.gyro_rad_s - e.gyro_bias_rad_s;
+  }
+  if (sample.accel_m_s2.allFinite()) {
+    // Paper eq. 11: the specific force rotated into the world plus gravity.
+    e.accel_world_m_s2 =
+        e.q_world_from_body * sample.accel_m_s2 + Eigen::Vector3d(0.0, 0.0, kGravity_m_s2);
+  }
+}
+
+}  // namespace qrecover::estimation
