@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace qrecover::estimation {
 namespace {
@@ -11,11 +12,21 @@ constexpr double kNsPerS = 1e9;
 /// exp of a pure quaternion (0, v): the rotation by the angle 2|v| about v. Exact for a rate
 /// constant over the step, so no coning error from the integration of one step.
 Eigen::Quaterniond expPure(const Eigen::Vector3d& v) noexcept {
-  const double angle = v.norm();
-  // sin(a)/a by its Taylor series where dividing would lose digits.
-  const double sinc = angle < 1e-4 ? 1.0 - angle * angle / 6.0 : std::sin(angle) / angle;
+  const double angle2 = v.squaredNorm();
+  double cosine = 0.0;
+  double sinc = 0.0;  // sin(|v|) / |v|
+  if (angle2 < 4e-4) {
+    // |v| < 0.02 (a rate below 40 rad/s at 1 kHz): the series to the |v|^6 term is exact to
+    // 1e-17 and costs no sin, cos or sqrt.
+    cosine = 1.0 - angle2 / 2.0 * (1.0 - angle2 / 12.0 * (1.0 - angle2 / 30.0));
+    sinc = 1.0 - angle2 / 6.0 * (1.0 - angle2 / 20.0 * (1.0 - angle2 / 42.0));
+  } else {
+    const double angle = std::sqrt(angle2);
+    cosine = std::cos(angle);
+    sinc = std::sin(angle) / angle;
+  }
   const Eigen::Vector3d xyz = sinc * v;
-  return {std::cos(angle), xyz.x(), xyz.y(), xyz.z()};
+  return {cosine, xyz.x(), xyz.y(), xyz.z()};
 }
 
 std::int64_t secondsToNs(double s) noexcept {
@@ -36,7 +47,11 @@ Eigen::Quaterniond levelAttitudeFromSpecificForce(const Eigen::Vector3d& specifi
 }
 
 AttitudeEstimator::AttitudeEstimator(const AttitudeEstimatorConfig& config) noexcept
-    : config_(config) {}
+    : config_(config) {
+  // sin^2 of the limit, for limits up to 90 deg (beyond that every acute error qualifies).
+  const double limit = std::min(config_.bias_learn_max_error_rad, std::numbers::pi / 2.0);
+  bias_learn_max_sin2_ = limit >= std::numbers::pi / 2.0 ? 2.0 : std::sin(limit) * std::sin(limit);
+}
 
 void AttitudeEstimator::reset(const Eigen::Quaterniond& q_world_from_body,
                               const Eigen::Vector3d& gyro_bias_rad_s) noexcept {
@@ -144,9 +159,11 @@ void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
     const Eigen::Vector3d estimated =
         e.q_world_from_body.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
     const Eigen::Vector3d tilt_error = measured.cross(estimated);
-    const double error_angle_rad = std::atan2(tilt_error.norm(), measured.dot(estimated));
-    // The bias learns from small steady errors only, never from a transient or a boost.
-    if (!e.boosted && error_angle_rad < config_.bias_learn_max_error_rad) {
+    // The bias learns from small steady errors only, never from a transient or a boost. The
+    // angle is below the limit when |e| = sin(angle) is and the angle is acute.
+    const bool small_error =
+        measured.dot(estimated) > 0.0 && tilt_error.squaredNorm() < bias_learn_max_sin2_;
+    if (!e.boosted && small_error) {
       const double limit = config_.gyro_bias_limit_rad_s;
       e.gyro_bias_rad_s =
           (e.gyro_bias_rad_s - config_.ki * dt_s * tilt_error).cwiseMax(-limit).cwiseMin(limit);

@@ -43,7 +43,7 @@ struct AttitudeEstimatorConfig {
   /// Limit of each axis of the gyro bias estimate [rad/s], range [0, 1]: 0.1 rad/s = 5.7 deg/s,
   /// above any MEMS gyro's zero-rate offset after calibration (ICM-42688-P: +-0.5 deg/s).
   double gyro_bias_limit_rad_s = 0.1;
-  /// The bias integrator learns only while the tilt error is below this [rad], range (0, pi]:
+  /// The bias integrator learns only while the tilt error is below this [rad], range (0, pi/2]:
   /// a transient (initial error, after an impact) is not a bias. 0.05 rad = 2.9 deg, well above
   /// the steady error bias / kp a real bias leaves (0.5 deg/s at kp = 1: 0.5 deg).
   double bias_learn_max_error_rad = 0.05;
@@ -109,10 +109,11 @@ class AttitudeEstimator {
   AttitudeEstimate estimate_;
   Eigen::Vector3d init_accel_sum_m_s2_ = Eigen::Vector3d::Zero();
   std::uint32_t init_count_ = 0;
-  bool have_time_ = false;           // time_ns holds a sample's time
-  std::int64_t last_fused_ns_ = 0;   // last sample that corrected the tilt (or init/reset)
-  std::int64_t boost_until_ns_ = 0;  // boosted while time_ns < this
-  bool boost_armed_ = false;         // the next fused sample starts the boost
+  bool have_time_ = false;            // time_ns holds a sample's time
+  std::int64_t last_fused_ns_ = 0;    // last sample that corrected the tilt (or init/reset)
+  std::int64_t boost_until_ns_ = 0;   // boosted while time_ns < this
+  bool boost_armed_ = false;          // the next fused sample starts the boost
+  double bias_learn_max_sin2_ = 0.0;  // sin^2(bias_learn_max_error_rad)
 };
 
 /// Roll and pitch [rad] (yaw 0) of the attitude whose accelerometer reads `specific_force` at

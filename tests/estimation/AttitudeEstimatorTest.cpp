@@ -209,16 +209,20 @@ TEST(AttitudeEstimator, AccelerometerCorrectionNeverTurnsYaw) {
 
 /// A constant 720 deg/s about a tilted body axis for 1 s, at rest in position (the IMU reads the
 /// turning gravity): the estimate must end within 0.5 deg of the exact attitude.
-double coningErrorDeg(std::int64_t period_ns, double kp) {
+double coningErrorDeg(std::int64_t period_ns, double kp, double rate_deg_s = 720.0,
+                      double gyro_noise_rad_s = kGyroNoise_rad_s) {
   AttitudeEstimatorConfig config;
   config.kp = kp;
   config.boost_kp = kp;
+  if (kp == 0.0) {
+    config.ki = 0.0;  // pure integration
+  }
   AttitudeEstimator estimator(config);
   const Eigen::Quaterniond q0 = fromEulerDeg(20.0, -10.0, 0.0);
   estimator.reset(q0);
   const Eigen::Vector3d axis = Eigen::Vector3d(1.0, 2.0, 3.0).normalized();
-  const Eigen::Vector3d rate = 720.0 * kDeg * axis;
-  SyntheticImu imu(3, kAccelNoise_m_s2, kGyroNoise_rad_s);
+  const Eigen::Vector3d rate = rate_deg_s * kDeg * axis;
+  SyntheticImu imu(3, kAccelNoise_m_s2, gyro_noise_rad_s);
   const std::int64_t steps = 1'000'000'000 / period_ns;
   Eigen::Quaterniond truth = q0;
   for (std::int64_t k = 0; k <= steps; ++k) {
@@ -237,6 +241,14 @@ TEST(AttitudeEstimator, ConingAt720DegPerSecondIntegratesExactlyAt1kHz) {
 TEST(AttitudeEstimator, ConingAt720DegPerSecondIntegratesExactlyAt8kHz) {
   EXPECT_LT(coningErrorDeg(125'000, 0.0), 0.5);
   EXPECT_LT(coningErrorDeg(125'000, 1.0), 0.5);
+}
+
+TEST(AttitudeEstimator, BothBranchesOfTheStepAgreeAcrossTheSeriesLimit) {
+  // The step uses a series below a half-angle of 0.02 rad (2290 deg/s at 1 kHz) and sin/cos
+  // above: noise-free, rates either side of it integrate exactly.
+  EXPECT_LT(coningErrorDeg(1'000'000, 0.0, 2200.0, 0.0), 1e-6);
+  EXPECT_LT(coningErrorDeg(1'000'000, 0.0, 2400.0, 0.0), 1e-6);
+  EXPECT_LT(coningErrorDeg(1'000'000, 0.0, 4000.0, 0.0), 1e-6);
 }
 
 TEST(AttitudeEstimator, WorldAccelerationIsZeroAtRest) {
