@@ -26,3 +26,7 @@ target_link_libraries(qrecover-results PRIVATE qrecover_bench_results)
 add_executable(qrecover-ring-bench ring_bench.cpp)
 qrecover_target_defaults(qrecover-ring-bench)
 target_link_libraries(qrecover-ring-bench PRIVATE qrecover_bench_results Threads::Threads)
+
+add_executable(qrecover-estimator-bench estimator_bench.cpp)
+qrecover_target_defaults(qrecover-estimator-bench)
+target_link_libraries(qrecover-estimator-bench PRIVATE qrecover_bench_results qrecover_estimation)

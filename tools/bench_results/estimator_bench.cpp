@@ -1,0 +1,311 @@
+// qrecover-estimator-bench: the cost per IMU sample of the estimation path that runs in the
+// real-time loop (estimation/), recorded in bench/results.json.
+//
+//   update_fused_ns_per_sample     AttitudeEstimator::update for a sample whose accelerometer
+//                                  passes the gate (integration, tilt correction, bias): the
+//                                  common case in flight
+//   update_gyro_only_ns_per_sample the same for a rejected accelerometer (a collision flagged):
+//                                  pure gyro integration
+//   to_body_sample_ns_per_sample   ImuMounting::toBodySample: offset, scale and rotation of one
+//                                  raw sample
+//
+// The samples (a tumbling, noisy motion, 4096 of them) are made before the clock starts; each
+// timed pass feeds them in order with advancing timestamps. Each figure is the median of several
+// timed runs after an untimed warm-up.
+//
+//   qrecover-estimator-bench [--file F] [--no-record] [--runs N] [--samples N]
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "estimation/AttitudeEstimator.hpp"
+#include "estimation/ImuMounting.hpp"
+#include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/ResultsFile.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using qrecover::estimation::AttitudeEstimator;
+using qrecover::estimation::ImuMounting;
+using qrecover::estimation::ImuMountingConfig;
+using qrecover::estimation::ImuSample;
+using qrecover::estimation::kGravity_m_s2;
+
+constexpr const char* kBenchmark = "attitude_estimator";
+constexpr std::size_t kTableSize = 4096;  // 256 KiB of samples: stays in L2
+constexpr std::int64_t kPeriodNs = 1'000'000;
+
+struct Options {
+  std::string file = qrecover::bench::defaultResultsPath().string();
+  bool record = true;
+  int runs = 7;
+  std::uint64_t samples = 5'000'000;
+};
+
+// Figures from a debug or sanitizer build would mislead whoever reads the results file, so such
+// a build prints them but does not record them.
+const char* unrepresentativeBuild() {
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  return "a sanitizer build";
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+  return "a sanitizer build";
+#endif
+#endif
+#ifndef __OPTIMIZE__
+  return "an unoptimised build (configure with -DCMAKE_BUILD_TYPE=Release)";
+#else
+  return nullptr;
+#endif
+}
+
+// Keeps the compiler from discarding a value it could prove unused.
+template <class T>
+void keep(const T& value) {
+  asm volatile("" : : "g"(&value) : "memory");
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+double seconds(Clock::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+template <class F>
+double medianOfRuns(int runs, F&& run) {
+  run();  // warm-up: caches, page faults, CPU frequency
+  std::vector<double> values;
+  for (int i = 0; i < runs; ++i) {
+    values.push_back(run());
+  }
+  return median(values);
+}
+
+/// Raw samples of a body tumbling at up to a few rad/s, with noise, in sensor axes.
+struct RawSample {
+  Eigen::Vector3d accel_m_s2;
+  Eigen::Vector3d gyro_rad_s;
+};
+
+std::vector<RawSample> makeRawTable() {
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<RawSample> table(kTableSize);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (std::size_t i = 0; i < kTableSize; ++i) {
+    const double t = static_cast<double>(i) * 1e-3;
+    const Eigen::Vector3d rate(2.0 * std::sin(3.0 * t), 1.5 * std::cos(2.0 * t), 0.5);
+    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(rate.norm() * 1e-3, rate.normalized())))
+            .normalized();
+    table[i].accel_m_s2 = q.conjugate() * Eigen::Vector3d(0.0, 0.0, -kGravity_m_s2) +
+                          Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    table[i].gyro_rad_s = rate + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)) * 0.1;
+  }
+  return table;
+}
+
+std::vector<ImuSample> makeBodyTable(const std::vector<RawSample>& raw) {
+  const ImuMounting mounting;
+  std::vector<ImuSample> table;
+  table.reserve(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    table.push_back(mounting.toBodySample(0, raw[i].accel_m_s2, raw[i].gyro_rad_s, false, false));
+  }
+  return table;
+}
+
+double updateNsPerSample(const std::vector<ImuSample>& table, std::uint64_t samples,
+                         bool collision_flagged) {
+  AttitudeEstimator estimator;
+  estimator.reset(Eigen::Quaterniond::Identity());
+  std::uint64_t fused = 0;
+  const auto start = Clock::now();
+  for (std::uint64_t k = 0; k < samples; ++k) {
+    ImuSample sample = table[k % kTableSize];
+    sample.time_ns = static_cast<std::int64_t>(k + 1) * kPeriodNs;
+    const auto& estimate = estimator.update(sample, collision_flagged);
+    fused += estimate.accel_fused ? 1U : 0U;
+    keep(estimate);
+  }
+  const auto elapsed = Clock::now() - start;
+  const auto& e = estimator.estimate();
+  // The path the figure names must be the one timed.
+  const bool path_ok = collision_flagged ? fused == 0 : fused > samples * 9 / 10;
+  if (!path_ok || !e.q_world_from_body.coeffs().allFinite()) {
+    std::fprintf(stderr, "estimator took the wrong path (%llu of %llu fused)\n",
+                 static_cast<unsigned long long>(fused), static_cast<unsigned long long>(samples));
+    std::exit(EXIT_FAILURE);
+  }
+  return seconds(elapsed) * 1e9 / static_cast<double>(samples);
+}
+
+double toBodyNsPerSample(const std::vector<RawSample>& table, std::uint64_t samples) {
+  ImuMountingConfig config;
+  config.yaw_deg = 90.0;
+  config.roll_deg = 180.0;
+  config.accel_offset_m_s2 = Eigen::Vector3d(0.05, -0.02, 0.1);
+  config.accel_scale = Eigen::Vector3d(1.01, 0.99, 1.02);
+  const ImuMounting mounting(config);
+  double sum = 0.0;
+  const auto start = Clock::now();
+  for (std::uint64_t k = 0; k < samples; ++k) {
+    const RawSample& raw = table[k % kTableSize];
+    const ImuSample sample = mounting.toBodySample(static_cast<std::int64_t>(k), raw.accel_m_s2,
+                                                   raw.gyro_rad_s, false, false);
+    keep(sample);
+    sum += sample.accel_m_s2.z();
+  }
+  const auto elapsed = Clock::now() - start;
+  keep(sum);
+  return seconds(elapsed) * 1e9 / static_cast<double>(samples);
+}
+
+// Other work on the machine steals the CPU this runs on, which shows in the figures. CPU time
+// the whole machine used during the run minus what this process used is what others took; say
+// so when it is noticeable rather than let the figures pass as representative.
+class OtherWorkMeter {
+ public:
+  OtherWorkMeter() : machineStart_(machineBusySeconds()), selfStart_(selfSeconds()) {}
+
+  // Warns when others used more than 5% of one CPU over the run.
+  void report(double wallSeconds) const {
+    const double others = (machineBusySeconds() - machineStart_) - (selfSeconds() - selfStart_);
+    if (machineStart_ >= 0.0 && others > 0.05 * wallSeconds) {
+      std::fprintf(stderr,
+                   "warning: other processes used %.1f CPU-s during this %.1f s run; the "
+                   "figures may be high and noisy\n",
+                   others, wallSeconds);
+    }
+  }
+
+ private:
+  // Non-idle time of all CPUs from the first line of /proc/stat; -1 if unknown.
+  static double machineBusySeconds() {
+    unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
+                       steal = 0;
+    FILE* file = std::fopen("/proc/stat", "r");
+    if (file == nullptr) {
+      return -1.0;
+    }
+    const int fields = std::fscanf(file, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &user,
+                                   &nice, &system, &idle, &iowait, &irq, &softirq, &steal);
+    std::fclose(file);
+    if (fields != 8) {
+      return -1.0;
+    }
+    const auto ticks = static_cast<double>(user + nice + system + irq + softirq + steal);
+    return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+
+  static double selfSeconds() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    auto toSeconds = [](const timeval& t) {
+      return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+    };
+    return toSeconds(usage.ru_utime) + toSeconds(usage.ru_stime);
+  }
+
+  double machineStart_;
+  double selfStart_;
+};
+
+[[noreturn]] void usage(const char* error) {
+  std::fprintf(stderr,
+               "qrecover-estimator-bench: %s\n"
+               "usage: qrecover-estimator-bench [--file F] [--no-record] [--runs N] "
+               "[--samples N]\n",
+               error);
+  std::exit(2);
+}
+
+std::uint64_t positive(const char* text) {
+  char* end = nullptr;
+  const unsigned long long value = std::strtoull(text, &end, 10);
+  if (end == text || *end != '\0' || value == 0) {
+    usage("a count must be a positive integer");
+  }
+  return value;
+}
+
+Options parse(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool hasValue = i + 1 < argc;
+    if (arg == "--no-record") {
+      options.record = false;
+    } else if (arg == "--file" && hasValue) {
+      options.file = argv[++i];
+    } else if (arg == "--runs" && hasValue) {
+      options.runs = static_cast<int>(std::min<std::uint64_t>(positive(argv[++i]), 1000));
+    } else if (arg == "--samples" && hasValue) {
+      options.samples = positive(argv[++i]);
+    } else {
+      usage(("unexpected argument " + arg).c_str());
+    }
+  }
+  return options;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Line-buffered even into a pipe, so figures and warnings stay in order.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  const Options options = parse(argc, argv);
+  const std::vector<RawSample> raw = makeRawTable();
+  const std::vector<ImuSample> body = makeBodyTable(raw);
+  const OtherWorkMeter otherWork;
+  const auto runStart = Clock::now();
+
+  const double fusedNs =
+      medianOfRuns(options.runs, [&] { return updateNsPerSample(body, options.samples, false); });
+  std::printf("update, accelerometer fused:     %8.2f ns/sample\n", fusedNs);
+  const double gyroOnlyNs =
+      medianOfRuns(options.runs, [&] { return updateNsPerSample(body, options.samples, true); });
+  std::printf("update, gyro only (collision):   %8.2f ns/sample\n", gyroOnlyNs);
+  const double toBodyNs =
+      medianOfRuns(options.runs, [&] { return toBodyNsPerSample(raw, options.samples); });
+  std::printf("mounting toBodySample:           %8.2f ns/sample\n", toBodyNs);
+
+  otherWork.report(seconds(Clock::now() - runStart));
+
+  if (!options.record) {
+    return EXIT_SUCCESS;
+  }
+  if (const char* why = unrepresentativeBuild()) {
+    std::fprintf(stderr, "not recorded: this is %s\n", why);
+    return EXIT_SUCCESS;
+  }
+  try {
+    auto results = qrecover::bench::ResultsFile::open(options.file);
+    // Rounded: more digits than the run-to-run spread would be noise in diffs.
+    auto rounded = [](double ns) { return std::round(ns * 10.0) / 10.0; };
+    results.record(kBenchmark, "update_fused_ns_per_sample", "ns", rounded(fusedNs));
+    results.record(kBenchmark, "update_gyro_only_ns_per_sample", "ns", rounded(gyroOnlyNs));
+    results.record(kBenchmark, "to_body_sample_ns_per_sample", "ns", rounded(toBodyNs));
+    results.save();
+    std::printf("recorded in %s (revision %s)\n", results.path().c_str(),
+                results.context().gitRevision.c_str());
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "qrecover-estimator-bench: %s\n", error.what());
+    return EXIT_FAILURE;
+  }
+  return EXIT_SUCCESS;
+}
