@@ -7,3 +7,11 @@ add_library(qrecover_spi STATIC
   # SpidevBus (Linux spidev backend): added by its owner
 )
 qrecover_target_defaults(qrecover_spi)
+
+# --- SpidevBus (owner: cuse) ---------------------------------------------------------------
+# SpidevBus, the Linux spidev backend of SpiBus (the vehicle and every HIL test, where the
+# emulator serves spidev through CUSE). A library of its own: kernel headers only.
+add_library(qrecover_spidev STATIC SpidevBus.cpp)
+qrecover_target_defaults(qrecover_spidev)
+target_link_libraries(qrecover_spi PUBLIC qrecover_spidev)
+# --- end SpidevBus ----------------------------------------------------------------------------

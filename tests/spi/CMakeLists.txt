@@ -11,3 +11,25 @@ qrecover_add_gtest(icm42688_alloc_test
   LIBS qrecover_spi qrecover_emu_imu qrecover_alloc_counter
   LABELS unit)
 # --- end ICM-42688-P ---------------------------------------------------------------------------
+
+# --- SpidevBus and CuseSpidev (owner: cuse) ------------------------------------------------
+# SpidevBus::open() errors on the host (no spidev here): a missing device, a device that is no
+# spidev (/dev/null).
+qrecover_add_gtest(spidev_open_test
+  SOURCES spidev_open_test.cpp
+  LIBS qrecover_spidev
+  LABELS unit)
+
+# The emulator's CUSE spidev device driven by SpidevBus, the daemon's backend: needs root and
+# /dev/cuse, so it runs in the test VM.
+qrecover_add_gtest(cuse_spidev_vm_test
+  SOURCES cuse_spidev_vm_test.cpp
+  LIBS qrecover_emu_cuse qrecover_spidev Threads::Threads
+  LABELS vcan)
+
+# CuseSpidev::start() errors on the host: invalid or taken names, no /dev/cuse, no root.
+qrecover_add_gtest(cuse_spidev_start_test
+  SOURCES cuse_spidev_start_test.cpp
+  LIBS qrecover_emu_cuse
+  LABELS unit)
+# --- end SpidevBus and CuseSpidev -------------------------------------------------------------
