@@ -427,6 +427,49 @@ TEST(Icm42688Driver, ClippingFlagsAtFullScale) {
   EXPECT_EQ(h.driver.counters().gyro_clipped_samples, 1U);
 }
 
+TEST(Icm42688Driver, InvalidSampleIsDropped) {
+  // The chip marks a sample it has no data for with -32768: overwrite gyro x of the first
+  // record of one burst on its way to the driver.
+  class MarkingBus final : public SpiBus {
+   public:
+    explicit MarkingBus(emu::Icm42688Model& m) : m_(m) {}
+    bool transfer(std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) noexcept override {
+      const bool ok = m_.transfer(tx, rx);
+      if (ok && mark && tx[0] == 0xAD && rx.size() >= 4 + 16 && rx[3] >= 32) {
+        rx[4 + 7] = 0x80;  // gyro x high byte
+        rx[4 + 8] = 0x00;
+        mark = false;
+      }
+      return ok;
+    }
+    bool mark = false;
+
+   private:
+    emu::Icm42688Model& m_;
+  };
+  emu::Icm42688Model model;
+  MarkingBus bus(model);
+  Icm42688Driver driver(bus, {});
+  std::array<Icm42688Sample, 8> out{};
+  std::int64_t now = 0;
+  for (int i = 0; i < 100 && !driver.running(); ++i) {
+    now += 1'000'000;
+    model.setTime(now);
+    driver.poll(now, out);
+  }
+  ASSERT_TRUE(driver.running());
+  now += 1'000'000;
+  model.setTime(now);
+  model.pushSample({0.0, 0.0, -9.8}, {0.1, 0.0, 0.0}, 25.0);
+  model.pushSample({0.0, 0.0, -9.8}, {0.2, 0.0, 0.0}, 25.0);
+  bus.mark = true;
+  ASSERT_EQ(driver.poll(now, out), 1U);
+  EXPECT_NEAR(out[0].gyro_rad_s[0], 0.2, kGyroLsb_rad_s);
+  EXPECT_EQ(out[0].time_ns, now) << "the dropped sample keeps its slot in the spacing";
+  EXPECT_EQ(driver.counters().invalid_samples, 1U);
+  EXPECT_TRUE(driver.running());
+}
+
 TEST(Icm42688Driver, SmallOutputSpanDropsTheRestCounted) {
   Harness h;
   ASSERT_TRUE(h.runUntilRunning());
