@@ -158,11 +158,18 @@ void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
     const Eigen::Vector3d measured = sample.accel_m_s2.normalized();
     const Eigen::Vector3d estimated =
         e.q_world_from_body.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
-    const Eigen::Vector3d tilt_error = measured.cross(estimated);
+    Eigen::Vector3d tilt_error = measured.cross(estimated);
+    const bool acute = measured.dot(estimated) > 0.0;
+    if (!acute) {
+      // |e| = sin(angle) fades toward 180 deg, where an estimate left upside down by an impact
+      // would stall: beyond 90 deg correct at the full rate, about any axis normal to the
+      // estimated vertical when the two are opposite.
+      const double norm = tilt_error.norm();
+      tilt_error = norm > 1e-6 ? Eigen::Vector3d(tilt_error / norm) : estimated.unitOrthogonal();
+    }
     // The bias learns from small steady errors only, never from a transient or a boost. The
     // angle is below the limit when |e| = sin(angle) is and the angle is acute.
-    const bool small_error =
-        measured.dot(estimated) > 0.0 && tilt_error.squaredNorm() < bias_learn_max_sin2_;
+    const bool small_error = acute && tilt_error.squaredNorm() < bias_learn_max_sin2_;
     if (!e.boosted && small_error) {
       const double limit = config_.gyro_bias_limit_rad_s;
       e.gyro_bias_rad_s =

@@ -81,6 +81,20 @@ TEST(AttitudeEstimator, ConvergesFromATwentyDegreeTiltErrorWithinFourSeconds) {
   EXPECT_LT(worst, 0.5);
 }
 
+TEST(AttitudeEstimator, ConvergesFromAnUpsideDownEstimate) {
+  // 180 deg: the Mahony error |f x v| = sin(angle) is zero there; the filter must not stall.
+  for (const double error_deg : {180.0, 150.0}) {
+    Rig rig;
+    const Eigen::Quaterniond truth = fromEulerDeg(0.0, 0.0, 0.0);
+    rig.estimator.reset(fromEulerDeg(error_deg, 0.0, 0.0));
+    rig.hold(2.0, truth);
+    // Full rate (kp = 1 rad/s) beyond 90 deg: below 90 deg within 1.6 s from 180 deg.
+    EXPECT_LT(tiltErrorDeg(rig.estimator.estimate().q_world_from_body, truth), 75.0);
+    rig.hold(8.0, truth);
+    EXPECT_LT(tiltErrorDeg(rig.estimator.estimate().q_world_from_body, truth), 0.5) << error_deg;
+  }
+}
+
 TEST(AttitudeEstimator, EstimatesAStaticRollPitchBiasWithinSixtySeconds) {
   Rig rig;
   const Eigen::Vector3d bias = Eigen::Vector3d::Constant(0.5 * kDeg);  // 0.5 deg/s per axis
