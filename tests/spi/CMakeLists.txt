@@ -32,4 +32,11 @@ qrecover_add_gtest(cuse_spidev_start_test
   SOURCES cuse_spidev_start_test.cpp
   LIBS qrecover_emu_cuse
   LABELS unit)
+
+# SpidevBus::transfer() allocates nothing (on the CUSE device, in the test VM). Its own binary: it
+# replaces the global allocation functions.
+qrecover_add_gtest(cuse_spidev_alloc_vm_test
+  SOURCES cuse_spidev_alloc_vm_test.cpp
+  LIBS qrecover_emu_cuse qrecover_spidev qrecover_alloc_counter
+  LABELS vcan)
 # --- end SpidevBus and CuseSpidev -------------------------------------------------------------

@@ -87,7 +87,8 @@ class CuseSpidev {
 
   /// Pins the server thread to CPU `cpu` (0 to the number of CPUs - 1). Serve on the CPU of the
   /// client's thread (the daemon's loop CPU) where wake-ups across CPUs are slow: in the QEMU/TCG
-  /// test VM a transfer took 7.9 ms served from the other vCPU and 0.21 ms from the same one.
+  /// test VM on a loaded host, a SpidevBus transfer took 8 to 30 ms served from the other vCPU and
+  /// 0.21 ms from the same one (cuse_spidev_vm_test prints both).
   /// False, and `*error` says why, if the kernel refuses.
   bool pinServerThread(int cpu, std::string* error = nullptr);
 
