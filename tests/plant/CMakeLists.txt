@@ -1,1 +1,10 @@
-# placeholder: filled by its owner
+# The plant model (tools/plant/): physics, IMU model and scenarios, deterministic, on the host.
+set(plant_scenarios ${CMAKE_SOURCE_DIR}/tools/emulator/scenarios)
+
+qrecover_add_gtest(plant_rigid_body_test SOURCES RigidBodyTest.cpp LIBS qrecover_plant LABELS unit)
+qrecover_add_gtest(plant_motor_battery_test SOURCES MotorBatteryTest.cpp LIBS qrecover_plant LABELS unit)
+qrecover_add_gtest(plant_contact_test SOURCES ContactTest.cpp LIBS qrecover_plant LABELS unit)
+qrecover_add_gtest(plant_imu_test SOURCES ImuModelTest.cpp LIBS qrecover_plant LABELS unit)
+target_compile_definitions(plant_imu_test PRIVATE QRECOVER_SCENARIO_DIR="${plant_scenarios}")
+qrecover_add_gtest(plant_scenario_test SOURCES ScenarioTest.cpp LIBS qrecover_plant LABELS unit)
+target_compile_definitions(plant_scenario_test PRIVATE QRECOVER_SCENARIO_DIR="${plant_scenarios}")
