@@ -8,3 +8,6 @@ qrecover_add_gtest(plant_imu_test SOURCES ImuModelTest.cpp LIBS qrecover_plant L
 target_compile_definitions(plant_imu_test PRIVATE QRECOVER_SCENARIO_DIR="${plant_scenarios}")
 qrecover_add_gtest(plant_scenario_test SOURCES ScenarioTest.cpp LIBS qrecover_plant LABELS unit)
 target_compile_definitions(plant_scenario_test PRIVATE QRECOVER_SCENARIO_DIR="${plant_scenarios}")
+# Allocation-free stepping: a binary of its own (the counter replaces operator new for it).
+qrecover_add_gtest(plant_alloc_test SOURCES PlantAllocTest.cpp LIBS qrecover_plant qrecover_alloc_counter LABELS unit)
+target_compile_definitions(plant_alloc_test PRIVATE QRECOVER_SCENARIO_DIR="${plant_scenarios}")

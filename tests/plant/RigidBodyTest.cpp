@@ -47,6 +47,7 @@ TEST(RigidBody, HoverCommandHoldsTheVehicleStill) {
       std::sqrt(p.mass.mass_kg * p.gravity_m_s2 / 4.0 / p.motor.thrustCoefficient());
   quad.setMotorSpeedsRadS({speed, speed, speed, speed});
   const double command = quad.hoverCommand();
+  EXPECT_DOUBLE_EQ(command, hoverCommand(p, quad.batteryVoltageV()));
   EXPECT_GT(command, 0.2);
   EXPECT_LT(command, 0.35);  // about 28 % of full speed = 7.8 % of full thrust
   quad.setMotorCommands({command, command, command, command});

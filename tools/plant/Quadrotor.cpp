@@ -148,6 +148,10 @@ Acceleration Quadrotor::acceleration() const {
   return {d.accel_m_s2, d.angular_accel_rad_s2};
 }
 
+double hoverCommand(const QuadrotorParams& params, double battery_voltage_v) {
+  return hoverCommand(params.motor, params.mass.mass_kg, params.gravity_m_s2, battery_voltage_v);
+}
+
 double Quadrotor::hoverCommand() const {
   return plant::hoverCommand(params_.motor, params_.mass.mass_kg, params_.gravity_m_s2,
                              battery_.voltageV());

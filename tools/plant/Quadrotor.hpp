@@ -37,6 +37,9 @@ struct Acceleration {
   Eigen::Vector3d angular_accel_body_rad_s2 = Eigen::Vector3d::Zero();
 };
 
+/// hoverCommand() of Motor.hpp for this airframe at `battery_voltage_v` [V].
+double hoverCommand(const QuadrotorParams& params, double battery_voltage_v);
+
 class Quadrotor {
  public:
   /// The scene's planes are what the vehicle can hit (empty: free space).
