@@ -254,8 +254,13 @@ std::size_t Icm42688Driver::stepRunning(std::int64_t now_ns,
                                         std::span<Icm42688Sample> out) noexcept {
   state_since_ns_ = now_ns;
   std::size_t produced = 0;
-  const std::span<const std::uint8_t> tx(tx_.data(), burst_bytes_);
-  const std::span<std::uint8_t> rx(rx_.data(), burst_bytes_);
+  // The records left behind by the last burst are read on top of this one's share, so a loop
+  // that fell behind catches up within a cycle or two instead of letting the FIFO overflow.
+  const std::size_t burst_packets = std::min(max_packets_ + backlog_packets_, kMaxSamplesPerPoll);
+  backlog_packets_ = 0;
+  const std::size_t burst_bytes = kBurstHeaderBytes + burst_packets * icm::kPacket3Bytes;
+  const std::span<const std::uint8_t> tx(tx_.data(), burst_bytes);
+  const std::span<std::uint8_t> rx(rx_.data(), burst_bytes);
   if (!bus_.transfer(tx, rx)) {
     ++counters_.transfer_errors;
     fail();
@@ -280,10 +285,11 @@ std::size_t Icm42688Driver::stepRunning(std::int64_t now_ns,
       fail();
     } else {
       const std::size_t in_fifo = count / icm::kPacket3Bytes;
-      if (in_fifo > max_packets_) {
+      if (in_fifo > burst_packets) {
         ++counters_.burst_limit_hits;
+        backlog_packets_ = in_fifo - burst_packets;
       }
-      const std::size_t records = std::min(in_fifo, max_packets_);
+      const std::size_t records = std::min(in_fifo, burst_packets);
       bool ok = true;
       for (std::size_t i = 0; i < records && state_ == Icm42688State::kRunning; ++i) {
         const std::span<const std::uint8_t, icm::kPacket3Bytes> bytes(

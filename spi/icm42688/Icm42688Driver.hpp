@@ -16,37 +16,36 @@
 //                FIFO_CONFIG (stream); every register (and PWR_MGMT0) read back; FIFO flush
 //   kRunning     one burst per poll (below)
 //
-// Running: each poll() makes ONE transfer from INT_STATUS|0x80 of a fixed length: INT_STATUS,
-// FIFO_COUNTH/L and max_packets records (max_packets = 2 x the records expected per poll + 2,
-// at most the FIFO). The count says how many records are real (the rest read 0xFF). A flush or
-// the 100 ms configuration check add one short transfer to that cycle.
+// Running: each poll() makes ONE transfer from INT_STATUS|0x80: INT_STATUS, FIFO_COUNTH/L and
+// max_packets records (max_packets = 2 x the records expected per poll + 2, at most the FIFO),
+// plus the records the previous burst left behind, so a loop that fell behind catches up in a
+// cycle or two. The count says how many records are real (the rest read 0xFF). A flush or the
+// 100 ms configuration check add one short transfer to that cycle.
 //
-// Faults and their reactions:
-// | fault                                  | counter(s)                         | reaction |
-// |----------------------------------------|------------------------------------|----------|
-// | SpiBus::transfer returns false         | transfer_errors                    | failure; cycle
-// yields no samples; step retried next poll | | WHO_AM_I != 0x47                       |
-// wrong_who_am_i (last_who_am_i)     | never runs; new soft reset every 1 s | | RESET_DONE not seen
-// within 1 s         | reset_timeouts                     | soft reset again | | config read-back
-// differs               | config_mismatches                  | soft reset (reason kConfigMismatch)
-// | | periodic check (1 register / 100 ms,   | config_mismatches                  | soft reset
-// (reason kConfigCheck) | |   round-robin) differs                 | |          | |
-// INT_STATUS.FIFO_FULL or count > 2048   | fifo_overflows, overflow_samples_discarded | FIFO flush
-// (the whole content is lost and counted); failure | | count not a whole number of records    |
-// bad_counts                         | FIFO flush; failure | | count above max_packets |
-// burst_limit_hits                   | oldest max_packets read; the rest next poll | | FIFO empty
-// (count 0)                   | empty_reads                        | failure (normal now and then:
-// the IMU and loop clocks beat) | | bad record header                      | bad_headers | records
-// before it returned, the rest dropped; FIFO flush; failure | | an axis = -32768 (invalid sample)
-// | invalid_samples                    | that sample dropped | | raw accel+gyro bitwise identical
-// for   | frozen                             | soft reset (reason kFrozen); the triggering sample
-// dropped | |   frozen_sample_limit samples          |                                    | | |
-// more than failure_limit failures (a    | failure_resets                     | soft reset (reason
-// kTooManyFailures) (PX4 rule) | |   success takes one back)              | |          | | axis at
-// +-32767 (end of range)         | accel_/gyro_clipped_samples        | sample returned with its
-// clipped flag set | | FIFO timestamp step > 1.5 ODR periods  | timestamp_gaps | none (records lost
-// inside the chip) | | out span too small                     | samples_no_room | the extra samples
-// dropped |
+// Faults and their reactions (a "failure" counts toward failure_limit; a success takes one back):
+// clang-format off
+//   fault                                  counter(s)                       reaction
+//   SpiBus::transfer returns false         transfer_errors                  failure; no samples this cycle
+//   WHO_AM_I != 0x47                       wrong_who_am_i                   never runs; soft reset every 1 s
+//   RESET_DONE not seen within 1 s         reset_timeouts                   soft reset again
+//   config read-back differs               config_mismatches                soft reset (kConfigMismatch)
+//   periodic check (1 reg / 100 ms) differs config_mismatches               soft reset (kConfigCheck)
+//   FIFO_FULL or count > 2048              fifo_overflows,                  FIFO flush, its content lost and
+//                                          overflow_samples_discarded       counted; failure
+//   count not a whole number of records    bad_counts                       FIFO flush; failure
+//   more records than the burst holds      burst_limit_hits                 oldest read; the rest next poll
+//   FIFO empty (count 0)                   empty_reads                      failure (normal now and then:
+//                                                                           the IMU and loop clocks beat)
+//   bad record header                      bad_headers                      records before it returned, the
+//                                                                           rest dropped; FIFO flush; failure
+//   an axis = -32768 (invalid sample)      invalid_samples                  that sample dropped
+//   raw accel+gyro bitwise identical for   frozen                           soft reset (kFrozen); the
+//     frozen_sample_limit samples                                           triggering sample dropped
+//   more than failure_limit failures       failure_resets                   soft reset (kTooManyFailures)
+//   an axis at +-32767 (end of range)      accel_/gyro_clipped_samples      returned, clipped flag set
+//   FIFO timestamp step > 1.5 ODR periods  timestamp_gaps                   none (records lost in the chip)
+//   out span too small                     samples_no_room                  the extra samples dropped
+// clang-format on
 //
 // Timestamps: the newest record in the FIFO was sampled within the last ODR period, so it is
 // stamped at the read time and the older ones one nominal ODR period apart before it (error in
@@ -182,7 +181,8 @@ class Icm42688Driver {
   Icm42688DriverConfig config_;
   std::int64_t period_ns_ = 1'000'000;
   std::size_t max_packets_ = 4;
-  std::size_t burst_bytes_ = 0;  ///< 1 address + 3 status/count + max_packets_ records
+  std::size_t burst_bytes_ = 0;      ///< 1 address + 3 status/count + max_packets_ records
+  std::size_t backlog_packets_ = 0;  ///< records the last burst left in the FIFO
   std::array<ConfigRegister, kConfigRegisterCount> config_registers_{};
 
   Icm42688State state_ = Icm42688State::kReset;

@@ -236,7 +236,9 @@ TEST(Icm42688Driver, HiddenOverflowShowsAsTimestampGap) {
   }
   EXPECT_EQ(h.driver.counters().fifo_overflows, 0U);
   EXPECT_EQ(h.driver.counters().timestamp_gaps, 1U) << "the 72 records dropped in the chip";
-  EXPECT_GE(h.driver.counters().burst_limit_hits, 40U) << "the backlog read 4 records a cycle";
+  // 128 records waited; the first burst took 4, the next the 124 left behind.
+  EXPECT_EQ(h.driver.counters().burst_limit_hits, 1U) << "the backlog is read in the next burst";
+  EXPECT_EQ(h.driver.counters().fifo_overflows, 0U);
   EXPECT_TRUE(h.driver.running());
 }
 
@@ -267,6 +269,27 @@ TEST(Icm42688Driver, BacklogIsReadInBurstsWithoutLoss) {
   ASSERT_FALSE(h.collected.empty());
   for (std::size_t i = 0; i < h.collected.size(); ++i) {
     EXPECT_EQ(indexOf(h.collected[i]), first + static_cast<int>(i));
+  }
+}
+
+// A loop that keeps running slow (every cycle 10 ms late, as in the test VM) must not let the
+// FIFO fill: the burst grows by what the last one left behind, so nothing overflows.
+TEST(Icm42688Driver, ASlowLoopCatchesUpWithoutOverflow) {
+  Harness h;
+  ASSERT_TRUE(h.runUntilRunning());
+  h.cycle();
+  h.collected.clear();
+  const int first = h.next_index;
+  for (int i = 0; i < 50; ++i) {
+    h.now_ns += 9'000'000;  // 10 ms between polls: 10 records each, the burst holds 4 + backlog
+    h.runImuUntil(h.now_ns);
+    h.cycle();
+  }
+  EXPECT_EQ(h.driver.counters().fifo_overflows, 0U);
+  EXPECT_GE(h.driver.counters().burst_limit_hits, 1U);
+  ASSERT_GT(h.collected.size(), 450U);
+  for (std::size_t i = 0; i < h.collected.size(); ++i) {
+    ASSERT_EQ(indexOf(h.collected[i]), first + static_cast<int>(i)) << i;
   }
 }
 
