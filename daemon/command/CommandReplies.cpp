@@ -40,7 +40,18 @@ std::string explanation(const EventRecord& reply, std::uint8_t esc_stale_mask) {
     case Reason::kNotArmed:
       return "not armed";
     case Reason::kImuNotReady:
-      return "the IMU is not ready";
+      return "the IMU is not ready (starting, or measuring the gyro bias at rest)";
+    case Reason::kImuLost:
+      return "the IMU stopped delivering samples";
+    case Reason::kImuTransferError:
+    case Reason::kImuWrongWhoAmI:
+    case Reason::kImuConfigMismatch:
+    case Reason::kImuFifoOverflow:
+    case Reason::kImuBadData:
+    case Reason::kImuFrozen:
+    case Reason::kImuClipping:
+    case Reason::kImuReset:
+      return std::string("IMU fault ") + toString(reply.reason);
     case Reason::kConfigInvalid:
       return "the configuration is invalid";
     case Reason::kForeignMaster:
@@ -130,6 +141,11 @@ std::string formatStatus(const StatusView& status) {
   line += " late=" + std::to_string(c.late_wakeups);
   line += " missed=" + std::to_string(c.missed_periods);
   line += " can_tx_dropped=" + std::to_string(c.can_tx_dropped);
+  line += " imu=" + std::string(toString(c.imu_status));
+  line += " imu_samples=" + std::to_string(c.imu_samples_total);
+  line += " imu_overflows=" + std::to_string(c.imu_fifo_overflows);
+  line += " imu_errors=" + std::to_string(c.imu_errors);
+  line += " estimate=" + joined(c.attitude_wxyz);
   return line;
 }
 

@@ -3,10 +3,12 @@
 # tool each give it their own backends.
 add_library(qrecover_loop_core STATIC
   EscMonitor.cpp
+  ImuPipeline.cpp
   LoopCore.cpp
   Records.cpp
   SetpointStream.cpp
   VehicleStateMachine.cpp)
 qrecover_target_defaults(qrecover_loop_core)
 # qrecover_config only for loopCoreConfigFrom; step() touches none of it.
-target_link_libraries(qrecover_loop_core PUBLIC qrecover_esc_link qrecover_config)
+target_link_libraries(qrecover_loop_core PUBLIC
+  qrecover_esc_link qrecover_spi qrecover_estimation qrecover_config Eigen3::Eigen)

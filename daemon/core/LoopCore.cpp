@@ -49,10 +49,11 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   return core;
 }
 
-LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, can::EscLink& esc,
-                   rt::SpscRing<Command>& commands, OutputSink& sink) noexcept
+LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& imu,
+                   can::EscLink& esc, rt::SpscRing<Command>& commands, OutputSink& sink) noexcept
     : config_(config),
       clock_(clock),
+      imu_(imu),
       esc_(esc),
       commands_(commands),
       sink_(sink),
@@ -65,6 +66,7 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, can::EscLin
 void LoopCore::step() noexcept {
   const std::int64_t now_ns = clock_.nowNs();
   reportShell(now_ns);
+  readImu(now_ns);
   drainCommands();
   esc_.poll(now_ns);
   observeEscs(now_ns);
@@ -100,6 +102,13 @@ void LoopCore::reportShell(std::int64_t now_ns) noexcept {
                                          .value = missed_periods_ - missed_periods_reported_}));
     missed_periods_reported_ = missed_periods_;
   }
+}
+
+void LoopCore::readImu(std::int64_t now_ns) noexcept {
+  imu_.update(now_ns, sink_);
+  const ImuStatus status = imu_.view().status;
+  imu_lost_ = imu_status_before_ == ImuStatus::kReady && status != ImuStatus::kReady;
+  imu_status_before_ = status;
 }
 
 void LoopCore::drainCommands() noexcept {
@@ -154,6 +163,9 @@ void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
     }
   }
 
+  if (imu_lost_) {
+    vehicle_.handleObservation(Trigger::kImuLost, vehicleInputs(), now_ns, sink_);
+  }
   const EscObservation& escs = esc_monitor_.last();
   if (escs.stale_mask != 0) {
     // A level, not an edge: the rule exists only for ARMED, so it fires once.
@@ -232,13 +244,31 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
   record.late_wakeups = late_wakeups_;
   record.missed_periods = missed_periods_;
   record.can_tx_dropped = link.send_dropped + link.send_failed;
+  const ImuView& imu = imu_.view();
+  record.imu_status = imu.status;
+  record.imu_samples = imu.samples_this_cycle;
+  record.imu_sample_time_ns = imu.sample_time_ns;
+  record.imu_samples_total = imu.samples_total;
+  record.imu_fifo_overflows = imu.fifo_overflows;
+  record.imu_samples_lost = imu.samples_lost;
+  record.imu_errors = imu.errors;
+  record.attitude_wxyz = {
+      static_cast<float>(imu.attitude.w()), static_cast<float>(imu.attitude.x()),
+      static_cast<float>(imu.attitude.y()), static_cast<float>(imu.attitude.z())};
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto i = static_cast<std::size_t>(axis);
+    record.rate_rad_s[i] = static_cast<float>(imu.rate_rad_s[axis]);
+    record.accel_world_m_s2[i] = static_cast<float>(imu.accel_world_m_s2[axis]);
+    record.gyro_bias_rad_s[i] = static_cast<float>(imu.gyro_bias_rad_s[axis]);
+  }
   sink_.publish(Record::of(record));
 }
 
 VehicleInputs LoopCore::vehicleInputs() const noexcept {
   const EscObservation& escs = esc_monitor_.last();
   return VehicleInputs{.esc_stale_mask = escs.stale_mask,
-                       .foreign_master_recent = escs.foreign_master_recent};
+                       .foreign_master_recent = escs.foreign_master_recent,
+                       .imu_ready = imu_.view().status == ImuStatus::kReady};
 }
 
 }  // namespace qrecover::daemon

@@ -9,14 +9,15 @@
 // A cycle (step):
 //   1. clock          read the time once; every stage uses it
 //   2. shell report   missed periods the shell counted since the last cycle -> kOverrun
-//   3. commands       take up to kMaxCommandsPerCycle from the ring
-//   4. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor)
-//   5. vehicle        setpoint stream timeout, operator commands, ESC failsafe (state machine)
-//      (the IMU, the estimator and the controller join here, as stages of their own)
-//   6. motors         idle while ARMED/FAILSAFE, zero otherwise, zero to an ESC that must see one
-//   7. RawCommand     exactly one per cycle
-//   8. broadcasts     ArmingStatus and NodeStatus, by time
-//   9. record         one CycleRecord (the events went out as they happened)
+//   3. IMU            every sample since the last cycle through the estimator (ImuSource)
+//   4. commands       take up to kMaxCommandsPerCycle from the ring
+//   5. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor)
+//   6. vehicle        setpoint stream timeout, operator commands, ESC and IMU failsafe
+//      (the collision detector and the controller join here, as stages of their own)
+//   7. motors         idle while ARMED/FAILSAFE, zero otherwise, zero to an ESC that must see one
+//   8. RawCommand     exactly one per cycle
+//   9. broadcasts     ArmingStatus and NodeStatus, by time
+//  10. record         one CycleRecord (the events went out as they happened)
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -25,6 +26,7 @@
 #include "config/Config.hpp"
 #include "daemon/core/Command.hpp"
 #include "daemon/core/EscMonitor.hpp"
+#include "daemon/core/ImuSource.hpp"
 #include "daemon/core/PeriodicSchedule.hpp"
 #include "daemon/core/Ports.hpp"
 #include "daemon/core/Records.hpp"
@@ -62,7 +64,7 @@ class LoopCore {
   static constexpr std::size_t kMaxCommandsPerCycle = 16;
 
   /// The core keeps references to everything; they must outlive it. Uptime counts from here.
-  LoopCore(const LoopCoreConfig& config, const Clock& clock, can::EscLink& esc,
+  LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& imu, can::EscLink& esc,
            rt::SpscRing<Command>& commands, OutputSink& sink) noexcept;
 
   LoopCore(const LoopCore&) = delete;
@@ -89,9 +91,11 @@ class LoopCore {
     return motor_command_;
   }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_; }
+  [[nodiscard]] const ImuView& imu() const noexcept { return imu_.view(); }
 
  private:
   void reportShell(std::int64_t now_ns) noexcept;
+  void readImu(std::int64_t now_ns) noexcept;
   void drainCommands() noexcept;
   void observeEscs(std::int64_t now_ns) noexcept;
   void runVehicle(std::int64_t now_ns) noexcept;
@@ -105,6 +109,7 @@ class LoopCore {
 
   LoopCoreConfig config_;
   const Clock& clock_;
+  ImuSource& imu_;
   can::EscLink& esc_;
   rt::SpscRing<Command>& commands_;
   OutputSink& sink_;
@@ -123,6 +128,9 @@ class LoopCore {
   /// Zero-command cycles still owed to each motor before it may spin.
   std::array<std::uint8_t, can::kMotorCount> zero_cycles_owed_{};
   std::array<std::int16_t, can::kMotorCount> motor_command_{};
+
+  ImuStatus imu_status_before_ = ImuStatus::kStarting;
+  bool imu_lost_ = false;  // this cycle's update took the IMU from kReady to not ready
 
   std::uint64_t cycle_ = 0;
   std::uint64_t late_wakeups_ = 0;

@@ -25,10 +25,7 @@ class OutputSink {
   virtual void publish(const Record& record) noexcept = 0;
 };
 
-// ---------------------------------------------------------------------------------------------
-// IMU port: comes with the IMU issue. The ICM-42688-P driver (over an SpiBus) will sit behind an
-// interface here, read by a new first stage of LoopCore::step() right after the clock.
-// ---------------------------------------------------------------------------------------------
+// The IMU port is ImuSource (daemon/core/ImuSource.hpp): the driver and the estimator behind it.
 
 /// A clock that moves only when told to: deterministic tests and offline tools.
 class ManualClock final : public Clock {

@@ -42,6 +42,10 @@ const char* toString(EventKind kind) noexcept {
       return "overrun";
     case EventKind::kSetpointStreamStarted:
       return "setpoint_stream_started";
+    case EventKind::kImuStatusChanged:
+      return "imu_status_changed";
+    case EventKind::kImuFault:
+      return "imu_fault";
   }
   return "?";
 }
@@ -72,6 +76,38 @@ const char* toString(Reason reason) noexcept {
       return "shutdown";
     case Reason::kInvalidSetpoint:
       return "invalid_setpoint";
+    case Reason::kImuLost:
+      return "imu_lost";
+    case Reason::kImuTransferError:
+      return "imu_transfer_error";
+    case Reason::kImuWrongWhoAmI:
+      return "imu_wrong_who_am_i";
+    case Reason::kImuConfigMismatch:
+      return "imu_config_mismatch";
+    case Reason::kImuFifoOverflow:
+      return "imu_fifo_overflow";
+    case Reason::kImuBadData:
+      return "imu_bad_data";
+    case Reason::kImuFrozen:
+      return "imu_frozen";
+    case Reason::kImuClipping:
+      return "imu_clipping";
+    case Reason::kImuReset:
+      return "imu_reset";
+  }
+  return "?";
+}
+
+const char* toString(ImuStatus status) noexcept {
+  switch (status) {
+    case ImuStatus::kStarting:
+      return "starting";
+    case ImuStatus::kCalibrating:
+      return "calibrating";
+    case ImuStatus::kReady:
+      return "ready";
+    case ImuStatus::kLost:
+      return "lost";
   }
   return "?";
 }

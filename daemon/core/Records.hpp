@@ -27,6 +27,16 @@ enum class EventKind : std::uint8_t {
   kForeignMaster,          ///< another node sends RawCommand on our bus (once per episode)
   kOverrun,                ///< the shell reported missed periods; value = how many more
   kSetpointStreamStarted,  ///< the first sample of a setpoint stream arrived
+  kImuStatusChanged,       ///< value = the new ImuStatus
+  kImuFault,               ///< reason = which fault, value = how many since the last report
+};
+
+/// Where the IMU path stands (daemon/core/ImuPipeline).
+enum class ImuStatus : std::uint8_t {
+  kStarting,     ///< the driver resets, identifies and configures the sensor
+  kCalibrating,  ///< samples arrive; the gyro bias is being measured at rest
+  kReady,        ///< the attitude estimate is valid: arming allowed
+  kLost,         ///< was delivering, now resetting the sensor after a fault
 };
 
 enum class Reason : std::uint8_t {
@@ -42,6 +52,16 @@ enum class Reason : std::uint8_t {
   kSetpointTimeout,
   kShutdown,         ///< SIGTERM/SIGINT
   kInvalidSetpoint,  ///< setpoint not finite, not a unit quaternion, or thrust not in [0, 1]
+  kImuLost,          ///< the IMU stopped delivering samples
+  // IMU faults (kImuFault events), one per counter of the driver:
+  kImuTransferError,   ///< an SPI transfer failed (spidev ioctl error)
+  kImuWrongWhoAmI,     ///< WHO_AM_I is not 0x47
+  kImuConfigMismatch,  ///< a configuration register read back wrong
+  kImuFifoOverflow,    ///< the FIFO overflowed: samples were lost
+  kImuBadData,         ///< a FIFO header or sample was invalid
+  kImuFrozen,          ///< the sensor repeated the same raw values: stuck
+  kImuClipping,        ///< samples at the end of the gyro or accelerometer range
+  kImuReset,           ///< the driver reset the sensor
 };
 
 struct CycleRecord {
@@ -59,6 +79,20 @@ struct CycleRecord {
   std::uint64_t late_wakeups = 0;  ///< the shell's counters, cumulative
   std::uint64_t missed_periods = 0;
   std::uint64_t can_tx_dropped = 0;  ///< CAN frames the transport dropped, cumulative
+
+  // The IMU and the attitude estimate (daemon/core/ImuPipeline).
+  ImuStatus imu_status = ImuStatus::kStarting;
+  std::uint8_t imu_samples = 0;          ///< samples read this cycle
+  std::int64_t imu_sample_time_ns = 0;   ///< the newest sample's time, 0 before the first
+  std::uint64_t imu_samples_total = 0;   ///< cumulative
+  std::uint32_t imu_fifo_overflows = 0;  ///< cumulative
+  std::uint64_t imu_samples_lost = 0;    ///< flushed with an overflowed FIFO, cumulative
+  std::uint32_t imu_errors = 0;          ///< every other counted IMU fault, cumulative
+  /// Estimated attitude, unit quaternion (w, x, y, z), world (NED) from body (FRD).
+  std::array<float, 4> attitude_wxyz{1.0F, 0.0F, 0.0F, 0.0F};
+  std::array<float, 3> rate_rad_s{};        ///< bias-corrected body rates
+  std::array<float, 3> accel_world_m_s2{};  ///< eq. 11: the vehicle's acceleration, NED
+  std::array<float, 3> gyro_bias_rad_s{};   ///< the estimate in use
 };
 
 struct EventRecord {
@@ -101,5 +135,6 @@ static_assert(std::is_trivially_copyable_v<Record>);
 const char* toString(VehicleState state) noexcept;
 const char* toString(EventKind kind) noexcept;
 const char* toString(Reason reason) noexcept;
+const char* toString(ImuStatus status) noexcept;
 
 }  // namespace qrecover::daemon

@@ -26,12 +26,16 @@ constexpr VehicleState kFailsafe = VehicleState::kFailsafe;
 constexpr VehicleState kKilled = VehicleState::kKilled;
 constexpr std::size_t kStateCount = 4;
 
-// Arming needs every ESC reporting (an ESC we cannot hear may not be spinning when told to, or may
-// be someone else's) and nobody else commanding them (two masters fight over the throttle). The
-// foreign-master hold-off itself is measured by the loop; here it is one bit.
+// Arming needs an attitude (the IMU running, its gyro bias measured at rest), every ESC reporting
+// (an ESC we cannot hear may not be spinning when told to, or may be someone else's) and nobody
+// else commanding them (two masters fight over the throttle). The foreign-master hold-off itself is
+// measured by the loop; here it is one bit.
 Reason armGuard(const VehicleInputs& inputs, bool shut_down) noexcept {
   if (shut_down) {
     return Reason::kShutdown;
+  }
+  if (!inputs.imu_ready) {
+    return Reason::kImuNotReady;
   }
   if (inputs.esc_stale_mask != 0) {
     return Reason::kEscStale;
@@ -54,7 +58,7 @@ void announceArmingAndZeroMotors(EntryActions& actions) noexcept {
 // whose missing rows mean "ignored in that state". Kept as an aligned table (clang-format off):
 // it is read by column.
 // clang-format off
-constexpr std::array<Rule, 11> kTransitions{{
+constexpr std::array<Rule, 12> kTransitions{{
   // trigger                 from                           outcome               to         reason                 guard
   {Trigger::kArm,            in(kKilled),                   Outcome::kRefuse,     kKilled,   Reason::kKilled,       nullptr},
   {Trigger::kArm,            in(kArmed, kFailsafe),         Outcome::kRefuse,     kArmed,    Reason::kAlreadyArmed, nullptr},
@@ -75,6 +79,10 @@ constexpr std::array<Rule, 11> kTransitions{{
   // motor (a lost status line is more likely than a lost ESC). The recovery issue refines the
   // in-air reaction (e.g. flight on three motors).
   {Trigger::kEscStale,       in(kArmed),                    Outcome::kTransition, kFailsafe, Reason::kEscStale,     nullptr},
+
+  // The IMU lost while armed (the driver resetting it, a frozen sensor): FAILSAFE at idle, for the
+  // same reasons as a stale ESC; the recovery issue refines the in-air reaction.
+  {Trigger::kImuLost,        in(kArmed),                    Outcome::kTransition, kFailsafe, Reason::kImuLost,      nullptr},
 
   {Trigger::kShutdown,       in(kArmed, kFailsafe, kKilled), Outcome::kTransition, kDisarmed, Reason::kShutdown,    nullptr},
   {Trigger::kShutdown,       in(kDisarmed),                 Outcome::kStay,       kDisarmed, Reason::kShutdown,     nullptr},

@@ -6,11 +6,11 @@
 // kCommandRefused reply carrying its request_id. No clock, no I/O: time and observations come in
 // as arguments, so the tables can be proven one row at a time.
 //
-//   DISARMED --arm [all ESCs fresh, no foreign master for 500 ms, not shut down]--> ARMED
-//   ARMED ----setpoint stream timed out / an ESC stale--------------------------> FAILSAFE
-//   ARMED, FAILSAFE, KILLED --disarm--> DISARMED
-//   any --kill--> KILLED (zero command, ArmingStatus disarmed); arm refused (kKilled) until disarm
-//   ARMED, FAILSAFE, KILLED --shutdown--> DISARMED; arming refused (kShutdown) from then on
+//   DISARMED --arm [IMU ready, all ESCs fresh, no foreign master for 500 ms, not shut down]-->
+//   ARMED ARMED ----setpoint stream timed out / an ESC stale / the IMU lost------------------->
+//   FAILSAFE ARMED, FAILSAFE, KILLED --disarm--> DISARMED any --kill--> KILLED (zero command,
+//   ArmingStatus disarmed); arm refused (kKilled) until disarm ARMED, FAILSAFE, KILLED
+//   --shutdown--> DISARMED; arming refused (kShutdown) from then on
 //
 // FAILSAFE is left only by disarm or kill: a setpoint stream or an ESC that comes back does not
 // re-arm on its own, because the operator has not seen what went wrong. Arm in FAILSAFE is
@@ -31,6 +31,7 @@ enum class Trigger : std::uint8_t {
   kKill,
   kSetpointTimeout,  ///< the setpoint stream, once started, stopped
   kEscStale,         ///< at least one ESC reports no esc.Status
+  kImuLost,          ///< the IMU stopped delivering samples (the driver is resetting it)
   kShutdown,         ///< SIGTERM/SIGINT: LoopCore::shutdown()
   kCount,
 };
@@ -39,6 +40,7 @@ enum class Trigger : std::uint8_t {
 struct VehicleInputs {
   std::uint8_t esc_stale_mask = 0;     ///< bit i: motor i+1 stale
   bool foreign_master_recent = false;  ///< another node sent RawCommand within the hold-off
+  bool imu_ready = false;              ///< IMU running, gyro bias measured, attitude initialised
 };
 
 /// What the entry actions of this cycle's transitions asked the loop to do; the loop takes them

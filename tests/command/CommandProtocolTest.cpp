@@ -242,12 +242,18 @@ TEST(CommandProtocol, FormatsStatusAsKeyValuePairs) {
   view.cycle.late_wakeups = 7;
   view.cycle.missed_periods = 2;
   view.cycle.can_tx_dropped = 1;
+  view.cycle.imu_status = ImuStatus::kReady;
+  view.cycle.imu_samples_total = 1234;
+  view.cycle.imu_fifo_overflows = 1;
+  view.cycle.imu_errors = 2;
+  view.cycle.attitude_wxyz = {0.5F, 0.5F, -0.5F, 0.5F};
   view.age_ms = 3;
   view.setpoint_age_ms = 12;
   EXPECT_EQ(formatStatus(view),
             "ok state=failsafe armed=yes cycle=42 age_ms=3 esc_stale_mask=0x0c rpm=1,2,3,-4 "
             "command=10,20,30,40 setpoint=active attitude=1,0,0,0 thrust=0.5 setpoint_age_ms=12 "
-            "late=7 missed=2 can_tx_dropped=1");
+            "late=7 missed=2 can_tx_dropped=1 imu=ready imu_samples=1234 imu_overflows=1 "
+            "imu_errors=2 estimate=0.5,0.5,-0.5,0.5");
   view.cycle.state = VehicleState::kDisarmed;
   view.cycle.setpoint_from_stream = false;
   view.setpoint_age_ms = -1;

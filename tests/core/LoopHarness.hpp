@@ -13,6 +13,7 @@
 #include "daemon/core/Ports.hpp"
 #include "daemon/rt/SpscRing.hpp"
 #include "tests/core/FakeEsc.hpp"
+#include "tests/core/ReadyImu.hpp"
 
 namespace qrecover::daemon::test {
 
@@ -57,7 +58,7 @@ class LoopHarness {
         link_(core_port_, can::escLinkConfigFrom(config)),
         escs_{makeEsc(0), makeEsc(1), makeEsc(2), makeEsc(3)},
         foreign_(bus_.addPort()),
-        core_(loopCoreConfigFrom(config), clock_, link_, commands_, sink_) {
+        core_(loopCoreConfigFrom(config), clock_, imu_, link_, commands_, sink_) {
     bus_.setTime(clock_.nowNs());
   }
 
@@ -92,6 +93,7 @@ class LoopHarness {
   can::EscLink& link() noexcept { return link_; }
   FakeEsc& esc(std::size_t motor) noexcept { return escs_[motor]; }
   ForeignMaster& foreign() noexcept { return foreign_; }
+  ReadyImu& imu() noexcept { return imu_; }
   LoopCore& core() noexcept { return core_; }
   Sink& sink() noexcept { return sink_; }
   const config::Config& config() const noexcept { return config_; }
@@ -111,6 +113,7 @@ class LoopHarness {
   std::array<FakeEsc, 4> escs_;
   ForeignMaster foreign_;
   rt::SpscRing<Command> commands_{64};
+  ReadyImu imu_;
   Sink sink_;
   LoopCore core_;
 };

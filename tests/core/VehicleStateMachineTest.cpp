@@ -22,7 +22,7 @@ class Events final : public OutputSink {
 constexpr std::array kStates{VehicleState::kDisarmed, VehicleState::kArmed, VehicleState::kFailsafe,
                              VehicleState::kKilled};
 
-constexpr VehicleInputs kHealthy{};
+constexpr VehicleInputs kHealthy{.imu_ready = true};
 
 Command command(CommandKind kind, std::uint32_t id = 0) {
   return Command{.kind = kind, .request_id = id};
@@ -131,9 +131,10 @@ TEST(VehicleStateMachine, ArmGuardsGiveTheirReasons) {
   {
     VehicleStateMachine machine;
     Events sink;
-    machine.handleCommand(command(CommandKind::kArm),
-                          VehicleInputs{.esc_stale_mask = 0b1010, .foreign_master_recent = true}, 0,
-                          sink);
+    machine.handleCommand(
+        command(CommandKind::kArm),
+        VehicleInputs{.esc_stale_mask = 0b1010, .foreign_master_recent = true, .imu_ready = true},
+        0, sink);
     EXPECT_EQ(machine.state(), VehicleState::kDisarmed);
     ASSERT_EQ(sink.events.size(), 1U);
     EXPECT_EQ(sink.events[0].reason, Reason::kEscStale);
@@ -143,11 +144,21 @@ TEST(VehicleStateMachine, ArmGuardsGiveTheirReasons) {
   {
     VehicleStateMachine machine;
     Events sink;
-    machine.handleCommand(command(CommandKind::kArm),
-                          VehicleInputs{.esc_stale_mask = 0, .foreign_master_recent = true}, 0,
-                          sink);
+    machine.handleCommand(
+        command(CommandKind::kArm),
+        VehicleInputs{.esc_stale_mask = 0, .foreign_master_recent = true, .imu_ready = true}, 0,
+        sink);
     ASSERT_EQ(sink.events.size(), 1U);
     EXPECT_EQ(sink.events[0].reason, Reason::kForeignMaster);
+  }
+  {
+    // Without an attitude nothing may spin: the IMU guard comes first.
+    VehicleStateMachine machine;
+    Events sink;
+    machine.handleCommand(command(CommandKind::kArm), VehicleInputs{.imu_ready = false}, 0, sink);
+    EXPECT_EQ(machine.state(), VehicleState::kDisarmed);
+    ASSERT_EQ(sink.events.size(), 1U);
+    EXPECT_EQ(sink.events[0].reason, Reason::kImuNotReady);
   }
   {
     VehicleStateMachine machine;
@@ -161,7 +172,7 @@ TEST(VehicleStateMachine, ArmGuardsGiveTheirReasons) {
 }
 
 TEST(VehicleStateMachine, ObservationsMoveOnlyAnArmedVehicle) {
-  for (const Trigger trigger : {Trigger::kSetpointTimeout, Trigger::kEscStale}) {
+  for (const Trigger trigger : {Trigger::kSetpointTimeout, Trigger::kEscStale, Trigger::kImuLost}) {
     for (const VehicleState state : kStates) {
       VehicleStateMachine machine = machineIn(state);
       Events sink;
@@ -169,8 +180,10 @@ TEST(VehicleStateMachine, ObservationsMoveOnlyAnArmedVehicle) {
       if (state == VehicleState::kArmed) {
         EXPECT_EQ(machine.state(), VehicleState::kFailsafe);
         ASSERT_EQ(sink.events.size(), 1U);
-        EXPECT_EQ(sink.events[0].reason,
-                  trigger == Trigger::kEscStale ? Reason::kEscStale : Reason::kSetpointTimeout);
+        const Reason expected = trigger == Trigger::kEscStale  ? Reason::kEscStale
+                                : trigger == Trigger::kImuLost ? Reason::kImuLost
+                                                               : Reason::kSetpointTimeout;
+        EXPECT_EQ(sink.events[0].reason, expected);
         EXPECT_EQ(sink.events[0].motor, 3U);
       } else {
         EXPECT_EQ(machine.state(), state);

@@ -1,0 +1,87 @@
+#pragma once
+// The daemon's IMU stage (an ImuSource): the ICM-42688-P driver over an SpiBus, the mounting
+// calibration, the gyro bias measured at rest before the first arming, and the attitude
+// estimator, in that order, for every sample the FIFO delivered since the last cycle.
+//
+// Every sample is used, each with its own time: the loop and the sensor run on different clocks,
+// so some cycles read 0 samples and some 2 (at 1 kHz each); the estimator integrates each sample
+// over its own dt, so the beat costs nothing but a cycle of latency now and then. (The other way,
+// pacing the loop from data-ready, would tie the CAN schedule to the IMU's clock error.)
+//
+// Status: kStarting while the driver brings the sensor up; kCalibrating while samples arrive and
+// the gyro bias window runs (restarted by any motion); kReady once the bias and the level attitude
+// seed the estimator; kLost when a ready or calibrating sensor stops delivering (the driver resets
+// it after a fault) — the loop core moves an armed vehicle to FAILSAFE. After kLost the sensor
+// comes back to kReady without a new calibration: the bias is known, and the estimator bridges the
+// gap (clamped dt, boosted gain).
+//
+// Faults: each driver counter that rose gives one kImuFault event (reason = which, value = how
+// many since its last event), at most one per kind a second so that a fault storm cannot flood
+// the journal; every count is in the CycleRecords.
+#include <array>
+#include <cstdint>
+
+#include "daemon/core/ImuSource.hpp"
+#include "estimation/AttitudeEstimator.hpp"
+#include "estimation/GyroBiasCalibrator.hpp"
+#include "estimation/ImuMounting.hpp"
+#include "spi/SpiBus.hpp"
+#include "spi/icm42688/Icm42688Driver.hpp"
+
+namespace qrecover::config {
+struct Config;
+}
+
+namespace qrecover::daemon {
+
+struct ImuPipelineConfig {
+  spi::Icm42688DriverConfig driver{};
+  estimation::ImuMountingConfig mounting{};
+  estimation::GyroBiasCalibratorConfig calibration{};
+  estimation::AttitudeEstimatorConfig estimator{};
+};
+
+/// The pipeline's settings from a validated configuration (loop rate, [imu], [estimator]).
+ImuPipelineConfig imuPipelineConfigFrom(const config::Config& config) noexcept;
+
+class ImuPipeline final : public ImuSource {
+ public:
+  /// Keeps a reference to `bus`; it must outlive the pipeline.
+  ImuPipeline(spi::SpiBus& bus, const ImuPipelineConfig& config) noexcept;
+
+  void update(std::int64_t now_ns, OutputSink& sink) noexcept override;
+  [[nodiscard]] const ImuView& view() const noexcept override { return view_; }
+
+  [[nodiscard]] const spi::Icm42688Driver& driver() const noexcept { return driver_; }
+  [[nodiscard]] const estimation::AttitudeEstimator& estimator() const noexcept {
+    return estimator_;
+  }
+  [[nodiscard]] const estimation::GyroBiasCalibrator& calibrator() const noexcept {
+    return calibrator_;
+  }
+
+ private:
+  /// The driver's counters, one slot per Reason of an IMU fault.
+  static constexpr std::size_t kFaultKinds = 8;
+  using FaultCounts = std::array<std::uint64_t, kFaultKinds>;
+
+  void take(const spi::Icm42688Sample& raw) noexcept;
+  void setStatus(ImuStatus status, std::int64_t now_ns, OutputSink& sink) noexcept;
+  void reportFaults(std::int64_t now_ns, OutputSink& sink) noexcept;
+  [[nodiscard]] FaultCounts faultCounts() const noexcept;
+  void refreshView(std::size_t samples) noexcept;
+
+  spi::Icm42688Driver driver_;
+  estimation::ImuMounting mounting_;
+  estimation::GyroBiasCalibrator calibrator_;
+  estimation::AttitudeEstimator estimator_;
+  std::array<spi::Icm42688Sample, spi::Icm42688Driver::kMaxSamplesPerPoll> samples_{};
+  bool calibrated_ = false;
+  ImuView view_{};
+
+  FaultCounts reported_{};
+  std::array<std::int64_t, kFaultKinds> reported_at_ns_{};
+  static constexpr std::int64_t kFaultReportPeriodNs = 1'000'000'000;
+};
+
+}  // namespace qrecover::daemon

@@ -1,0 +1,46 @@
+#pragma once
+// The IMU stage as the loop core sees it: once per cycle it reads what the sensor delivered since
+// the last cycle and brings the attitude estimate up to date. The daemon's implementation is
+// ImuPipeline (the ICM-42688-P driver over an SpiBus, the mounting calibration, the gyro bias
+// measured at rest, the attitude estimator); tests of other stages give the core a fake that is
+// simply ready.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+
+#include "daemon/core/Ports.hpp"
+#include "daemon/core/Records.hpp"
+
+namespace qrecover::daemon {
+
+/// The IMU stage's state after this cycle's update().
+struct ImuView {
+  ImuStatus status = ImuStatus::kStarting;
+  std::uint8_t samples_this_cycle = 0;
+  std::int64_t sample_time_ns = 0;  ///< the newest sample's time, 0 before the first [ns]
+  std::uint64_t samples_total = 0;
+  std::uint32_t fifo_overflows = 0;  ///< cumulative
+  std::uint64_t samples_lost = 0;    ///< flushed with an overflowed FIFO, cumulative
+  std::uint32_t errors = 0;          ///< every other counted IMU fault, cumulative
+  /// world (NED) from body (FRD); valid once status is kReady.
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();        ///< bias-corrected, body
+  Eigen::Vector3d accel_world_m_s2 = Eigen::Vector3d::Zero();  ///< eq. 11, NED
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+};
+
+class ImuSource {
+ public:
+  virtual ~ImuSource() = default;
+  /// One cycle at now_ns: read, estimate, and publish the IMU's events (status changes, faults)
+  /// to `sink`. Must not block, allocate or make a system call beyond its SPI transfers.
+  virtual void update(std::int64_t now_ns, OutputSink& sink) noexcept = 0;
+  [[nodiscard]] virtual const ImuView& view() const noexcept = 0;
+
+ protected:
+  ImuSource() = default;
+  ImuSource(const ImuSource&) = default;
+  ImuSource& operator=(const ImuSource&) = default;
+};
+
+}  // namespace qrecover::daemon
