@@ -4,6 +4,7 @@ add_subdirectory(core)
 add_subdirectory(command)
 
 add_library(qrecover_shell STATIC
+  shell/CycleCsvRecorder.cpp
   shell/DaemonOptions.cpp
   shell/Daemon.cpp
   shell/JournalLogger.cpp

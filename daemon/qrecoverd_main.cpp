@@ -29,5 +29,5 @@ int main(int argc, char** argv) {
     std::printf("%s: valid\n", options->config_path.c_str());
     return 0;
   }
-  return qrecover::daemon::runDaemon(*config, options->faults);
+  return qrecover::daemon::runDaemon(*config, *options);
 }

@@ -7,8 +7,11 @@
 
 #include <array>
 #include <atomic>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "can/SocketCanTransport.hpp"
 #include "can/dronecan/EscStatus.hpp"
@@ -18,13 +21,16 @@
 #include "can/esc/EscLinkFromConfig.hpp"
 #include "daemon/command/CommandServer.hpp"
 #include "daemon/command/StatusBoard.hpp"
+#include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
+#include "daemon/shell/CycleCsvRecorder.hpp"
 #include "daemon/shell/JournalLogger.hpp"
 #include "daemon/shell/MonotonicClock.hpp"
 #include "daemon/shell/RealtimeLoop.hpp"
 #include "daemon/shell/RealtimeSetup.hpp"
 #include "daemon/shell/RingSink.hpp"
 #include "daemon/shell/TelemetryThread.hpp"
+#include "spi/SpidevBus.hpp"
 
 namespace qrecover::daemon {
 namespace {
@@ -63,7 +69,12 @@ sigset_t blockStopSignals() {
 
 }  // namespace
 
-int runDaemon(const config::Config& config, const TestFaults& faults) {
+struct FileCloser {
+  void operator()(std::FILE* file) const { std::fclose(file); }
+};
+
+int runDaemon(const config::Config& config, const DaemonOptions& options) {
+  const TestFaults& faults = options.faults;
   const sigset_t stop_signals = blockStopSignals();
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
   const RealtimeStatus memory = lockProcessMemory(rt_options);
@@ -85,16 +96,41 @@ int runDaemon(const config::Config& config, const TestFaults& faults) {
   transport->setDataTypeFilter(wanted);
   can::EscLink esc(*transport, can::escLinkConfigFrom(config));
 
+  // A missing or misconfigured IMU device is fatal at start (systemd restarts the service); a
+  // sensor that misbehaves later is the driver's to reset, and arming waits for it.
+  auto imu_bus = spi::SpidevBus::open(config.imu.spi_device, config.imu.spi_mode,
+                                      static_cast<std::uint32_t>(config.imu.spi_speed_hz), &error);
+  if (!imu_bus) {
+    logMessage(LOG_ERR, "cannot open the IMU: " + error);
+    return 1;
+  }
+  ImuPipeline imu(*imu_bus, imuPipelineConfigFrom(config));
+
+  std::unique_ptr<std::FILE, FileCloser> record_file;
+  std::unique_ptr<CycleCsvRecorder> recorder;
+  if (!options.record_path.empty()) {
+    record_file.reset(std::fopen(options.record_path.c_str(), "w"));
+    if (!record_file) {
+      logMessage(LOG_ERR, "cannot write the record file " + options.record_path);
+      return 1;
+    }
+    recorder = std::make_unique<CycleCsvRecorder>(record_file.get());
+  }
+
   rt::SpscRing<Command> commands(kCommandRingCapacity);
   rt::SpscRing<Record> records(config.loop.ring_capacity);
   RingSink sink(records);
   MonotonicClock clock;
-  LoopCore core(loopCoreConfigFrom(config), clock, esc, commands, sink);
+  LoopCore core(loopCoreConfigFrom(config), clock, imu, esc, commands, sink);
 
   StatusBoard board;
   StatusBoardFeed board_feed(board);
   JournalLogger journal;
-  TelemetryThread telemetry(records, {&journal, &board_feed}, config.loop.telemetry_cpu);
+  std::vector<RecordConsumer*> consumers{&journal, &board_feed};
+  if (recorder) {
+    consumers.push_back(recorder.get());
+  }
+  TelemetryThread telemetry(records, std::move(consumers), config.loop.telemetry_cpu);
   CommandServer server(config.command, commands, board);
   try {
     server.start();
@@ -123,7 +159,8 @@ int runDaemon(const config::Config& config, const TestFaults& faults) {
     loop.run(stop);
   });
   logMessage(LOG_INFO, "running on " + config.can.interface + " at " +
-                           std::to_string(config.loop.rate_hz) + " Hz, command socket " +
+                           std::to_string(config.loop.rate_hz) + " Hz, IMU " +
+                           config.imu.spi_device + ", command socket " +
                            config.command.socket_path);
 
   int signal_number = 0;

@@ -3,10 +3,10 @@
 // the loop core on a real-time thread, the telemetry thread and the command
 // socket. Returns the process exit status.
 #include "config/Config.hpp"
-#include "daemon/shell/TestFaults.hpp"
+#include "daemon/shell/DaemonOptions.hpp"
 
 namespace qrecover::daemon {
 
-int runDaemon(const config::Config& config, const TestFaults& faults);
+int runDaemon(const config::Config& config, const DaemonOptions& options);
 
 }  // namespace qrecover::daemon

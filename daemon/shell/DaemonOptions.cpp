@@ -6,10 +6,12 @@
 namespace qrecover::daemon {
 
 const char* const kDaemonUsage =
-    "usage: qrecoverd [--config FILE]\n"
+    "usage: qrecoverd [--config FILE] [--record FILE]\n"
     "       qrecoverd --check-config FILE\n"
     "\n"
     "  --config FILE        run with FILE (default /etc/qrecover/qrecoverd.toml)\n"
+    "  --record FILE        write every cycle record (state, IMU, attitude, commands) to\n"
+    "                       FILE as CSV, from the telemetry thread\n"
     "  --check-config FILE  validate FILE; print every error with file:line:column,\n"
     "                       the key and the allowed range; exit 0 if valid, 1 if not\n"
     "  --help               this text\n"
@@ -48,6 +50,8 @@ std::optional<DaemonOptions> parseDaemonOptions(int argc, const char* const* arg
     long long number = 0;
     if (arg == "--config") {
       options.config_path = value;
+    } else if (arg == "--record") {
+      options.record_path = value;
     } else if (arg == "--check-config") {
       options.mode = DaemonOptions::Mode::kCheckConfig;
       options.config_path = value;

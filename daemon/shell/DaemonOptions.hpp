@@ -12,6 +12,7 @@ namespace qrecover::daemon {
 struct DaemonOptions {
   enum class Mode { kRun, kCheckConfig, kHelp } mode = Mode::kRun;
   std::string config_path = "/etc/qrecover/qrecoverd.toml";
+  std::string record_path;  ///< --record: every cycle record as CSV; empty = none
   TestFaults faults;
 };
 

@@ -15,7 +15,10 @@ int priorityOf(const EventRecord& event) {
     case EventKind::kSetpointTimeout:
     case EventKind::kForeignMaster:
     case EventKind::kOverrun:
+    case EventKind::kImuFault:
       return LOG_WARNING;
+    case EventKind::kImuStatusChanged:
+      return static_cast<ImuStatus>(event.value) == ImuStatus::kLost ? LOG_WARNING : LOG_INFO;
     case EventKind::kCommandRefused:
       return LOG_NOTICE;
     default:
@@ -39,7 +42,9 @@ std::string JournalLogger::describe(const EventRecord& event) {
   if (event.request_id != 0) {
     text += " request " + std::to_string(event.request_id);
   }
-  if (event.value != 0) {
+  if (event.kind == EventKind::kImuStatusChanged) {
+    text += std::string(" ") + toString(static_cast<ImuStatus>(event.value));
+  } else if (event.value != 0) {
     text += " value " + std::to_string(event.value);
   }
   return text;
