@@ -1,12 +1,19 @@
-# qrecover-emu, the vehicle emulator of the hardware-in-the-loop tests. So far: the four DroneCAN
-# ESCs. The models are pure (library qrecover_emulator, tested on the in-process bus); the
-# executable runs them at 1 kHz on a SocketCAN interface.
+# qrecover-emu, the vehicle emulator of the hardware-in-the-loop tests: the four DroneCAN ESCs and
+# the ICM-42688-P (imu/: register model and CUSE spidev server), driven by the plant of a scenario
+# (tools/plant). The models are pure (libraries, tested in-process); the executable runs them at
+# 1 kHz on a SocketCAN interface and serves the IMU as /dev/<name>.
+add_subdirectory(imu)
+
 add_library(qrecover_emulator STATIC EmulatedEsc.cpp EmuOptions.cpp EscBank.cpp TraceWriter.cpp)
 qrecover_target_defaults(qrecover_emulator)
 target_link_libraries(qrecover_emulator PUBLIC qrecover_dronecan)
 
+# The plant, the IMU model and the register model coupled (pure; in-process tests use it too).
+add_library(qrecover_vehicle_emulator STATIC VehicleEmulator.cpp)
+qrecover_target_defaults(qrecover_vehicle_emulator)
+target_link_libraries(qrecover_vehicle_emulator PUBLIC qrecover_plant qrecover_emu_imu qrecover_dronecan)
+
 add_executable(qrecover-emu qrecover_emu_main.cpp)
 qrecover_target_defaults(qrecover-emu)
-target_link_libraries(qrecover-emu PRIVATE qrecover_emulator qrecover_can qrecover_config)
-
-add_subdirectory(imu)
+target_link_libraries(qrecover-emu PRIVATE
+  qrecover_emulator qrecover_vehicle_emulator qrecover_emu_cuse qrecover_can qrecover_config)

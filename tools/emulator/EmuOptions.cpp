@@ -6,14 +6,24 @@
 namespace qrecover::emu {
 
 std::string emuUsage() {
-  return "usage: qrecover-emu --config FILE [--interface IF] [--duration S] [--log-status]\n"
-         "                    [--trace FILE] [--resume-after-timeout]\n"
+  return "usage: qrecover-emu --config FILE [--scenario FILE] [--interface IF] [--duration S]\n"
+         "                    [--truth FILE] [--no-imu] [--open-loop] [--log-status]\n"
+         "                    [--trace FILE]\n"
+         "                    [--resume-after-timeout]\n"
          "\n"
-         "Emulates the four DroneCAN ESCs of the vehicle (AM32 behaviour) on a SocketCAN\n"
-         "interface, stepped at 1 kHz, for hardware-in-the-loop tests of qrecoverd.\n"
+         "Emulates the vehicle for hardware-in-the-loop tests of qrecoverd: its four DroneCAN\n"
+         "ESCs (AM32 behaviour) on a SocketCAN interface, and its ICM-42688-P as a spidev\n"
+         "device (CUSE) at imu.spi_device, both driven by 6-DoF physics with bumper contact.\n"
          "\n"
          "  --config FILE     the daemon's qrecoverd.toml: can.interface, esc.node_ids,\n"
-         "                    esc.esc_index\n"
+         "                    esc.esc_index, imu.spi_device, imu.rotation_deg, imu.lever_arm_m\n"
+         "  --scenario FILE   the run: scene, initial state, motion mode, physics, IMU errors\n"
+         "                    (tools/emulator/scenarios/; default: level at rest on the ground)\n"
+         "  --truth FILE      write the ground truth (state, contact, motors, battery) as CSV\n"
+         "                    at 1 kHz, time_ns on CLOCK_MONOTONIC\n"
+         "  --no-imu          no spidev device (tests of the ESCs alone; needs no CUSE)\n"
+         "  --open-loop       the motors hold the scenario's [run] command whatever the ESCs\n"
+         "                    are told (a scripted hit without a controller)\n"
          "  --interface IF    use IF instead of can.interface\n"
          "  --duration S      stop after S seconds (default: run until SIGINT/SIGTERM)\n"
          "  --log-status      print every ESC's state once a second\n"
@@ -23,7 +33,8 @@ std::string emuUsage() {
          "                    after the 250 ms command timeout, spin again on the next\n"
          "                    command as AM32 does (default: a zero command is needed first)\n"
          "\n"
-         "Prints 'qrecover-emu: ready on IF' once listening, and a summary on exit.\n"
+         "Prints 'qrecover-emu: ready on IF' once listening (and the spidev device is up),\n"
+         "and a summary on exit; with --duration or a scenario's run time it stops by itself.\n"
          "Exit status: 0 after the duration or a signal, 1 on a bad config or interface,\n"
          "2 on a bad command line.\n";
 }
@@ -39,8 +50,12 @@ ParsedOptions parseEmuOptions(const std::vector<std::string>& args) {
       options.log_status = true;
     } else if (arg == "--resume-after-timeout") {
       options.resume_after_timeout = true;
+    } else if (arg == "--no-imu") {
+      options.imu = false;
+    } else if (arg == "--open-loop") {
+      options.open_loop = true;
     } else if (arg == "--config" || arg == "--interface" || arg == "--duration" ||
-               arg == "--trace") {
+               arg == "--trace" || arg == "--scenario" || arg == "--truth") {
       if (!has_value) {
         return {std::nullopt, arg + " needs a value"};
       }
@@ -51,6 +66,10 @@ ParsedOptions parseEmuOptions(const std::vector<std::string>& args) {
         options.interface = value;
       } else if (arg == "--trace") {
         options.trace_path = value;
+      } else if (arg == "--scenario") {
+        options.scenario_path = value;
+      } else if (arg == "--truth") {
+        options.truth_path = value;
       } else {
         char* end = nullptr;
         options.duration_s = std::strtod(value.c_str(), &end);

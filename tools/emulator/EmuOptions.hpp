@@ -13,6 +13,10 @@ struct EmuOptions {
   bool log_status = false;            ///< --log-status: print each ESC's state once a second
   std::string trace_path;             ///< --trace FILE: CSV of every output command change
   bool resume_after_timeout = false;  ///< --resume-after-timeout: AM32's lenient resume
+  std::string scenario_path;          ///< --scenario FILE: the vehicle's run; empty = at rest
+  std::string truth_path;             ///< --truth FILE: ground truth CSV at 1 kHz
+  bool imu = true;                    ///< --no-imu: no CUSE spidev device (ESC-only tests)
+  bool open_loop = false;             ///< --open-loop: motors hold the scenario's command
   bool help = false;                  ///< --help
 };
 

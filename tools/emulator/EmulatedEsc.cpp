@@ -150,7 +150,17 @@ void EmulatedEsc::setOutput(std::int16_t output, OutputReason reason,
   }
 }
 
+void EmulatedEsc::setRotorTelemetry(double speed_rpm, float voltage_v, float current_a) noexcept {
+  plant_attached_ = true;
+  speed_rpm_ = speed_rpm;
+  voltage_v_ = voltage_v;
+  current_a_ = current_a;
+}
+
 void EmulatedEsc::updateSpeed(std::int64_t now_ns) noexcept {
+  if (plant_attached_) {
+    return;  // the plant's motor model is the speed
+  }
   if (now_ns <= speed_time_ns_) {
     return;  // a stamp a little behind the last step: that time is already integrated
   }
@@ -200,17 +210,20 @@ void EmulatedEsc::sendTelemetry(std::int64_t now_ns) noexcept {
       next_status_ns_ = now_ns + config_.status_period_ns;
     }
     const double load = std::min(std::abs(speed_rpm_) / config_.full_scale_rpm, 1.0);
-    const float current_a = config_.idle_current_a +
-                            config_.full_speed_current_a * static_cast<float>(load * load * load);
-    const dronecan::EscStatus status{.error_count = error_count_,
-                                     .voltage_v = config_.supply_voltage_v,
-                                     .current_a = current_a,
-                                     .temperature_k = config_.ambient_temperature_k +
-                                                      config_.temperature_rise_k_per_a * current_a,
-                                     .rpm = static_cast<std::int32_t>(std::lround(speed_rpm_)),
-                                     .power_rating_pct = static_cast<std::uint8_t>(std::lround(
-                                         100.0 * output_ / dronecan::RawCommand::kCommandMax)),
-                                     .esc_index = config_.esc_index};
+    const float current_a =
+        plant_attached_ ? current_a_
+                        : config_.idle_current_a +
+                              config_.full_speed_current_a * static_cast<float>(load * load * load);
+    const dronecan::EscStatus status{
+        .error_count = error_count_,
+        .voltage_v = plant_attached_ ? voltage_v_ : config_.supply_voltage_v,
+        .current_a = current_a,
+        .temperature_k =
+            config_.ambient_temperature_k + config_.temperature_rise_k_per_a * current_a,
+        .rpm = static_cast<std::int32_t>(std::lround(speed_rpm_)),
+        .power_rating_pct = static_cast<std::uint8_t>(
+            std::lround(100.0 * output_ / dronecan::RawCommand::kCommandMax)),
+        .esc_index = config_.esc_index};
     publish(status, counters_.status_sent);
   }
   if (now_ns >= next_node_status_ns_) {

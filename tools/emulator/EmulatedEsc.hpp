@@ -122,6 +122,11 @@ class EmulatedEsc {
   /// and transfer ids reset; the rotor coasts down.
   void reboot(std::int64_t now_ns) noexcept;
 
+  /// The plant's motor behind this ESC (qrecover-emu's physics): from the first call on, the
+  /// esc.Status it sends reports this speed, battery voltage and current instead of the ESC's own
+  /// first-order speed model. Called every step, before advance().
+  void setRotorTelemetry(double speed_rpm, float voltage_v, float current_a) noexcept;
+
   [[nodiscard]] std::int16_t outputCommand() const noexcept { return output_; }
   [[nodiscard]] double speedRpm() const noexcept { return speed_rpm_; }
   /// The latest ArmingStatus said 255.
@@ -162,6 +167,9 @@ class EmulatedEsc {
   std::int64_t last_command_ns_ = 0;
   std::int16_t output_ = 0;
   double speed_rpm_ = 0.0;
+  bool plant_attached_ = false;  // setRotorTelemetry() drives speed, voltage and current
+  float voltage_v_ = 0.0F;
+  float current_a_ = 0.0F;
 
   bool silent_ = false;
   std::uint32_t error_count_ = 0;

@@ -1,8 +1,11 @@
-// qrecover-emu: the vehicle's four DroneCAN ESCs on a SocketCAN interface, for the
-// hardware-in-the-loop tests of qrecoverd. See emuUsage() for the command line.
+// qrecover-emu: the vehicle for the hardware-in-the-loop tests of qrecoverd: its four DroneCAN
+// ESCs on a SocketCAN interface and its ICM-42688-P as a spidev device (CUSE), driven by the plant
+// of a scenario. See emuUsage() for the command line.
 //
 // One socket serves all four ESCs; every cycle (1 kHz, absolute deadlines on CLOCK_MONOTONIC)
-// reads the frames that arrived, steps the models and sends the telemetry that is due.
+// brings the plant up to now, reads the frames that arrived, steps the ESC models (which report
+// the plant's motors) and sends the telemetry that is due. The CUSE server's thread brings the
+// plant up to the time of each SPI transfer itself, under the same mutex.
 #include <time.h>
 
 #include <array>
@@ -11,6 +14,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -21,6 +25,11 @@
 #include "tools/emulator/EmuOptions.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/TraceWriter.hpp"
+#include "tools/emulator/VehicleEmulator.hpp"
+#include "tools/emulator/imu/CuseSpidev.hpp"
+#include "tools/plant/GroundTruthCsv.hpp"
+#include "tools/plant/Scenario.hpp"
+#include "tools/plant/ScenarioPlant.hpp"
 
 namespace {
 
@@ -130,6 +139,61 @@ struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
 
+// Without --scenario: level and still on the ground, motors stopped until the daemon spins them
+// (the kinematic hover mode, pinned where it stands).
+qrecover::plant::Scenario restScenario() {
+  qrecover::plant::Scenario scenario;
+  scenario.source = "(at rest)";
+  scenario.mode = qrecover::plant::RunMode::kHover;
+  scenario.position_m = Eigen::Vector3d::Zero();
+  scenario.hover_command = false;
+  scenario.command = 0.0;
+  return scenario;
+}
+
+// The IMU as qrecoverd's configuration has it: the data rate it will program, and the mounting
+// (the same keys the daemon's calibration reads, so both sides agree on the sensor's axes).
+void applyImuConfig(const qrecover::config::Config& config, qrecover::plant::Scenario& scenario) {
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  scenario.imu.odr_hz = config.imu.odr_hz;
+  scenario.imu.body_from_sensor =
+      qrecover::plant::quaternionFromEuler(config.imu.rotation_deg[0] * kDegToRad,
+                                           config.imu.rotation_deg[1] * kDegToRad,
+                                           config.imu.rotation_deg[2] * kDegToRad)
+          .toRotationMatrix();
+  scenario.imu.lever_arm_body_m = {config.imu.lever_arm_m[0], config.imu.lever_arm_m[1],
+                                   config.imu.lever_arm_m[2]};
+}
+
+// CUSE creates its node directly under /dev.
+std::optional<std::string> cuseNameOf(const std::string& device) {
+  const std::string prefix = "/dev/";
+  if (device.rfind(prefix, 0) != 0 || device.find('/', prefix.size()) != std::string::npos) {
+    return std::nullopt;
+  }
+  return device.substr(prefix.size());
+}
+
+void printImuSummary(const qrecover::emu::VehicleEmulator& vehicle,
+                     const qrecover::emu::CuseSpidev* cuse) {
+  const auto& m = vehicle.imuRegisters().counters();
+  std::printf(
+      "qrecover-emu: imu: samples pushed %llu, FIFO packets dropped (overflow) %llu, flushed %llu, "
+      "resets %llu, transfers %llu\n",
+      static_cast<unsigned long long>(vehicle.samplesPushed()),
+      static_cast<unsigned long long>(m.packets_dropped),
+      static_cast<unsigned long long>(m.packets_flushed), static_cast<unsigned long long>(m.resets),
+      static_cast<unsigned long long>(m.transfers));
+  if (cuse != nullptr) {
+    const auto c = cuse->counters();
+    std::printf(
+        "qrecover-emu: spidev %s: messages %llu, transfers %llu, errors %llu, rejected %llu\n",
+        cuse->devicePath().c_str(), static_cast<unsigned long long>(c.messages),
+        static_cast<unsigned long long>(c.transfers), static_cast<unsigned long long>(c.errors),
+        static_cast<unsigned long long>(c.rejected));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +219,27 @@ int main(int argc, char** argv) {
   const std::string interface =
       options.interface.empty() ? config.can.interface : options.interface;
 
+  qrecover::plant::Scenario scenario;
+  try {
+    scenario = options.scenario_path.empty() ? restScenario()
+                                             : qrecover::plant::loadScenario(options.scenario_path);
+  } catch (const qrecover::plant::ScenarioError& e) {
+    for (const std::string& message : e.messages()) {
+      std::fprintf(stderr, "qrecover-emu: %s\n", message.c_str());
+    }
+    return 1;
+  }
+  applyImuConfig(config, scenario);
+
+  std::unique_ptr<std::FILE, FileCloser> truth_file;
+  if (!options.truth_path.empty()) {
+    truth_file.reset(std::fopen(options.truth_path.c_str(), "w"));
+    if (!truth_file) {
+      std::fprintf(stderr, "qrecover-emu: cannot write %s\n", options.truth_path.c_str());
+      return 1;
+    }
+  }
+
   std::unique_ptr<std::FILE, FileCloser> trace_file;
   if (!options.trace_path.empty()) {
     trace_file.reset(std::fopen(options.trace_path.c_str(), "w"));
@@ -179,6 +264,40 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  const std::int64_t start_ns = monotonicNs();
+  qrecover::plant::ScenarioPlant plant(scenario, start_ns);
+  qrecover::emu::VehicleEmulator vehicle(plant, {.open_loop = options.open_loop}, start_ns);
+  std::mutex vehicle_mutex;
+  qrecover::emu::LockedSpiBus imu_bus(vehicle.imuRegisters(), vehicle_mutex,
+                                      [&vehicle] { vehicle.advanceTo(monotonicNs()); });
+  std::unique_ptr<qrecover::emu::CuseSpidev> cuse;
+  if (options.imu) {
+    const std::optional<std::string> name = cuseNameOf(config.imu.spi_device);
+    if (!name) {
+      std::fprintf(stderr,
+                   "qrecover-emu: imu.spi_device = %s: the emulated device must sit directly "
+                   "under /dev (CUSE creates /dev/<name>)\n",
+                   config.imu.spi_device.c_str());
+      return 1;
+    }
+    cuse = qrecover::emu::CuseSpidev::start(*name, imu_bus, &error);
+    if (!cuse) {
+      std::fprintf(stderr, "qrecover-emu: cannot serve the IMU: %s\n", error.c_str());
+      return 1;
+    }
+    // On the daemon's loop CPU a transfer is a local hand-over (the loop sleeps in the ioctl
+    // while the server runs); across CPUs each of its three FUSE round trips waits for the other
+    // CPU to wake, which under QEMU's software emulation costs milliseconds.
+    if (config.loop.cpu >= 0 && !cuse->pinServerThread(config.loop.cpu, &error)) {
+      std::fprintf(stderr, "qrecover-emu: warning: %s\n", error.c_str());
+    }
+  }
+  std::optional<qrecover::plant::GroundTruthCsv> truth;
+  if (truth_file) {
+    truth.emplace(truth_file.get());
+    truth->writeHeader();
+  }
+
   EscBank bank(*transport, escConfigs(config, options.resume_after_timeout));
   std::optional<qrecover::emu::TraceWriter> trace;
   if (trace_file) {
@@ -187,10 +306,13 @@ int main(int argc, char** argv) {
   }
   installSignalHandlers();
 
-  const std::int64_t start_ns = monotonicNs();
+  // --duration, else the scenario's run time, else until a signal.
+  const double duration_s = options.duration_s > 0.0         ? options.duration_s
+                            : !options.scenario_path.empty() ? scenario.duration_s
+                                                             : 0.0;
   const std::int64_t stop_ns =
-      options.duration_s > 0.0
-          ? start_ns + static_cast<std::int64_t>(options.duration_s * static_cast<double>(kNsPerS))
+      duration_s > 0.0
+          ? start_ns + static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS))
           : INT64_MAX;
   if (trace) {
     for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
@@ -209,11 +331,34 @@ int main(int argc, char** argv) {
       break;
     }
     if (!ready && transport->linkUp()) {
+      if (cuse) {
+        std::printf("qrecover-emu: imu on %s\n", cuse->devicePath().c_str());
+      }
       std::printf("qrecover-emu: ready on %s\n", interface.c_str());
       std::fflush(stdout);
       ready = true;
     }
+    {
+      // The plant up to now under the ESCs' last outputs; the ESCs then report its motors.
+      const std::lock_guard lock(vehicle_mutex);
+      vehicle.advanceTo(now_ns);
+      const qrecover::plant::Quadrotor& quad = vehicle.quadrotor();
+      const std::array<double, 4> rpm = quad.motorSpeedsRpm();
+      const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
+      const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
+      for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
+        bank.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
+      }
+      if (truth) {
+        truth->writeIfDue(now_ns, quad);
+      }
+    }
     bank.step(now_ns);
+    {
+      const std::lock_guard lock(vehicle_mutex);
+      vehicle.setEscOutputs({bank.esc(0).outputCommand(), bank.esc(1).outputCommand(),
+                             bank.esc(2).outputCommand(), bank.esc(3).outputCommand()});
+    }
     ++loop.cycles;
     if (trace) {
       trace->flush();
@@ -239,6 +384,10 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (cuse) {
+    cuse->stop();  // no transfer may run into the plant from here on
+  }
   printSummary(bank, transport->counters(), loop);
+  printImuSummary(vehicle, cuse.get());
   return 0;
 }
