@@ -63,3 +63,16 @@ qrecover_add_gtest(loop_realtime_vcan_test
 target_compile_definitions(loop_realtime_vcan_test PRIVATE
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>")
 add_dependencies(loop_realtime_vcan_test qrecover-emu)
+
+# The IMU path end to end: qrecover-emu's ICM-42688-P served as spidev (CUSE) in a prescribed
+# hover, qrecoverd reading it; samples at the ODR, tilt against the emulator's ground truth.
+qrecover_add_gtest(imu_hover_vcan_test
+  SOURCES imu_hover_test.cpp
+  LIBS qrecover_test_support Eigen3::Eigen
+  LABELS vcan)
+target_compile_definitions(imu_hover_vcan_test PRIVATE
+  QRECOVERD_PATH="$<TARGET_FILE:qrecoverd>"
+  QRECOVERCTL_PATH="$<TARGET_FILE:qrecoverctl>"
+  QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>"
+  QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+add_dependencies(imu_hover_vcan_test qrecoverd qrecoverctl qrecover-emu)

@@ -111,7 +111,9 @@ class DaemonOnVcan : public ::testing::Test {
     std::ofstream(config_)
         << "[can]\ninterface = \"" << interface_ << "\"\n"
         << "[esc]\n# The VM's timing is poor: a status may come late.\nstatus_timeout_ms = 500\n"
-        << "[command]\nsocket_path = \"" << socket_ << "\"\ngroup = \"root\"\n";
+        << "[command]\nsocket_path = \"" << socket_ << "\"\ngroup = \"root\"\n"
+        << "[imu]\nspi_device = \"/dev/spidev-qrd-" << getpid() << "\"\n"
+        << "gyro_calibration_s = 0.3\n";
   }
 
   void TearDown() override {
@@ -141,7 +143,8 @@ class DaemonOnVcan : public ::testing::Test {
     return runProgram({QRECOVERCTL_PATH, "--socket", socket_, verb}, 10s);
   }
 
-  // Arming needs every ESC fresh: their first esc.Status must have arrived.
+  // Arming needs the IMU ready (gyro bias measured) and every ESC fresh (their first esc.Status
+  // arrived).
   void armWhenEscsFresh() {
     qrecover::testing::RunResult r;
     for (int attempt = 0; attempt < 50; ++attempt) {

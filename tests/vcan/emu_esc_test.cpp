@@ -104,7 +104,7 @@ TEST(EmuVcan, EscsSpinUpOnCommandAndStopAbout250MsAfterTheLastOne) {
   ScratchDir scratch;
   const std::filesystem::path trace = scratch.path() / "trace.csv";
   ChildProcess emu({QRECOVER_EMU_PATH, "--config", QRECOVER_SHIPPED_CONFIG, "--interface",
-                    vcan.name(), "--trace", trace.string()});
+                    vcan.name(), "--trace", trace.string(), "--no-imu"});
   ASSERT_TRUE(emu.started());
   ASSERT_TRUE(emu.waitForOutput("qrecover-emu: ready on qremu0", 30 * kS)) << emu.output();
 

@@ -223,7 +223,7 @@ TEST(EscBenchVcan, MotorSpinsOneEmulatedEscAndStopsIt) {
   testing::ScratchDir scratch;
   const std::filesystem::path trace = scratch.path() / "trace.csv";
   ChildProcess emu({QRECOVER_EMU_PATH, "--config", QRECOVER_SHIPPED_CONFIG, "--interface",
-                    vcan.name(), "--trace", trace.string()});
+                    vcan.name(), "--trace", trace.string(), "--no-imu"});
   ASSERT_TRUE(emu.waitForOutput("ready on", 30 * kS)) << emu.output();
 
   ChildProcess tool({QRECOVER_ESC_PATH, "--config", QRECOVER_SHIPPED_CONFIG, "--interface",

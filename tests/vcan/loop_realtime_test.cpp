@@ -1,9 +1,10 @@
 // The real-time shell's promise, proved on the real I/O path: qrecoverd's
-// own loop (RealtimeLoop + LoopCore + EscLink + SocketCanTransport) runs on
-// vcan against qrecover-emu's ESCs, armed, for thousands of cycles after a
+// own loop (RealtimeLoop + LoopCore + ImuPipeline over SpidevBus + EscLink +
+// SocketCanTransport) runs on vcan against qrecover-emu's ESCs and its
+// ICM-42688-P served as spidev (CUSE), armed, for thousands of cycles after a
 // warm-up, and in that window its thread
-//   - makes no system call outside the allow-list (its CAN I/O and its
-//     sleep): a seccomp filter on the loop thread traps any other;
+//   - makes no system call outside the allow-list (its CAN I/O, its SPI
+//     ioctl and its sleep): a seccomp filter on the loop thread traps any other;
 //   - allocates nothing: malloc and operator new are counted per thread;
 //   - takes no page fault: the thread's minflt/majflt stay put.
 // A binary of its own because it replaces the global allocation functions
@@ -37,11 +38,13 @@
 #include "can/esc/EscLink.hpp"
 #include "can/esc/EscLinkFromConfig.hpp"
 #include "config/ConfigLoader.hpp"
+#include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/shell/MonotonicClock.hpp"
 #include "daemon/shell/RealtimeLoop.hpp"
 #include "daemon/shell/RealtimeSetup.hpp"
 #include "daemon/shell/RingSink.hpp"
+#include "spi/SpidevBus.hpp"
 #include "tests/support/AllocationCounter.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
@@ -52,12 +55,12 @@ using namespace std::chrono_literals;
 using namespace qrecover;
 
 // ---- the system-call allow-list -------------------------------------------
-// The loop's I/O (SocketCAN: sendto/write, recvmsg/recvfrom/read) and its
-// sleep; rt_sigreturn lets the trap handler below return. Everything else is
-// trapped, recorded and answered with ENOSYS.
-constexpr std::array<int, 8> kAllowed{
-    SYS_clock_nanosleep, SYS_sendto,   SYS_sendmsg, SYS_write,
-    SYS_recvmsg,         SYS_recvfrom, SYS_read,    SYS_rt_sigreturn};
+// The loop's I/O (SocketCAN: sendto/write, recvmsg/recvfrom/read; spidev:
+// ioctl SPI_IOC_MESSAGE) and its sleep; rt_sigreturn lets the trap handler
+// below return. Everything else is trapped, recorded and answered with ENOSYS.
+constexpr std::array<int, 9> kAllowed{SYS_clock_nanosleep, SYS_sendto,   SYS_sendmsg, SYS_write,
+                                      SYS_recvmsg,         SYS_recvfrom, SYS_read,    SYS_ioctl,
+                                      SYS_rt_sigreturn};
 
 std::atomic<int> trapped_count{0};
 std::array<std::atomic<int>, 16> trapped_numbers{};
@@ -155,7 +158,9 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
   std::filesystem::create_directories(dir);
   const std::string config_path = (dir / "qrecoverd.toml").string();
   std::ofstream(config_path) << "[can]\ninterface = \"vcrtloop0\"\n"
-                             << "[esc]\nstatus_timeout_ms = 500\n";
+                             << "[esc]\nstatus_timeout_ms = 500\n"
+                             << "[imu]\nspi_device = \"/dev/spidev-qrt-" << getpid() << "\"\n"
+                             << "gyro_calibration_s = 0.3\n";
   const auto loaded = config::loadFile(config_path);
   ASSERT_TRUE(loaded.ok());
   const config::Config& cfg = *loaded.config;
@@ -182,7 +187,11 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
   rt::SpscRing<daemon::Record> records(1 << 16);
   daemon::RingSink sink(records);
   daemon::MonotonicClock clock;
-  daemon::LoopCore core(daemon::loopCoreConfigFrom(cfg), clock, esc, commands, sink);
+  auto imu_bus = spi::SpidevBus::open(cfg.imu.spi_device, cfg.imu.spi_mode,
+                                      static_cast<std::uint32_t>(cfg.imu.spi_speed_hz), &error);
+  ASSERT_TRUE(imu_bus) << error;
+  daemon::ImuPipeline imu(*imu_bus, daemon::imuPipelineConfigFrom(cfg));
+  daemon::LoopCore core(daemon::loopCoreConfigFrom(cfg), clock, imu, esc, commands, sink);
 
   constexpr std::uint64_t kWarmupCycles = 1500;
   Probe probe;
@@ -263,6 +272,9 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
   EXPECT_EQ(after.minor - before.minor, 0) << "minor page faults in the loop";
   EXPECT_EQ(after.major - before.major, 0) << "major page faults in the loop";
   EXPECT_GE(loop.cycles(), window_start + 5000);
+  // The window covered the IMU path: the sensor was read and the estimate was valid.
+  EXPECT_EQ(imu.view().status, daemon::ImuStatus::kReady);
+  EXPECT_GT(imu.view().samples_total, 5000U);
   emulator.signal(SIGTERM);
   emulator.wait(5s);
   std::filesystem::remove_all(dir);
