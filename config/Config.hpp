@@ -86,11 +86,12 @@ struct Imu {
 
 // The attitude estimator.
 struct Estimator {
-  double kp;                // [1/s]
-  double ki;                // [1/s^2]
-  double accel_gate_g;      // [g]
-  double boost_kp;          // [1/s]
-  double boost_duration_s;  // [s]
+  double kp;                    // [1/s]
+  double ki;                    // [1/s^2]
+  double accel_gate_g;          // [g]
+  double accel_max_rate_deg_s;  // [deg/s]
+  double boost_kp;              // [1/s]
+  double boost_duration_s;      // [s]
 
   bool operator==(const Estimator&) const = default;
 };

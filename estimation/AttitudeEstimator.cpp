@@ -91,8 +91,13 @@ const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
   // REFERENCE.md §2: the accelerometer measures gravity only when it reads about 1 g. A NaN
   // fails the comparison and is rejected too.
   const double deviation_m_s2 = std::abs(sample.accel_m_s2.norm() - kGravity_m_s2);
+  // A vehicle that turns fast is not in the steady flight in which its accelerometer points at
+  // gravity: tumbling after a hit with the motors at 1 g, it reads its thrust (1 g along body z,
+  // which the magnitude gate passes) at a wrong direction by the whole tilt.
+  const double rate_rad_s = (sample.gyro_rad_s - e.gyro_bias_rad_s).norm();
   const bool accel_usable = deviation_m_s2 < config_.accel_gate_g * kGravity_m_s2 &&
-                            !sample.accel_clipped && !collision_flagged;
+                            rate_rad_s < config_.accel_max_rate_rad_s && !sample.accel_clipped &&
+                            !collision_flagged;
   if (!accel_usable) {
     ++e.accel_rejected_samples;
   }

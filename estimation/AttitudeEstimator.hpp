@@ -2,8 +2,9 @@
 // The attitude estimator: a quaternion complementary filter of Mahony type run at the IMU rate,
 // with gyro bias estimation, behaving as PX4's attitude_estimator_q does where it matters for a
 // collision (REFERENCE.md §2): the accelerometer corrects the tilt only while it reads about 1 g,
-// no axis clipped and no collision flagged, so across an impact the attitude is pure gyro
-// integration; after a long rejection a boosted gain pulls the tilt back within about 0.5 s.
+// the vehicle turns slowly, no axis clipped and no collision is flagged, so across an impact and
+// the tumble after it the attitude is pure gyro integration; after a long rejection a boosted gain
+// pulls the tilt back within about 0.5 s.
 //
 // Yaw is unobservable without a magnetometer: the correction is the tilt error only (a rotation
 // about a horizontal world axis), so it never turns the heading. Gyro bias about the world
@@ -32,6 +33,11 @@ struct AttitudeEstimatorConfig {
   /// Accelerometer gate [g], range (0, 1]: a sample corrects the tilt only when
   /// | |f| - g | < accel_gate_g * g (PX4, Betaflight: 0.9-1.1 g).
   double accel_gate_g = 0.1;
+  /// Rate gate [rad/s], range (0, 35]: the accelerometer corrects the tilt only while the body
+  /// turns slower than this. In steady flight the specific force is gravity plus small
+  /// accelerations; a tumbling or hard-manoeuvring vehicle reads mostly its thrust, which is
+  /// 1 g along body z whatever the attitude when the motors hold 1 g. 1 rad/s = 57 deg/s.
+  double accel_max_rate_rad_s = 1.0;
   /// Proportional gain while boosted [1/s], range [0, 50]: 10/s takes a 15 deg tilt error below
   /// 0.5 deg in 0.35 s.
   double boost_kp = 10.0;

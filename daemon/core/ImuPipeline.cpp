@@ -38,6 +38,8 @@ ImuPipelineConfig imuPipelineConfigFrom(const config::Config& config) noexcept {
   pipeline.estimator.kp = config.estimator.kp;
   pipeline.estimator.ki = config.estimator.ki;
   pipeline.estimator.accel_gate_g = config.estimator.accel_gate_g;
+  pipeline.estimator.accel_max_rate_rad_s =
+      config.estimator.accel_max_rate_deg_s * 3.14159265358979323846 / 180.0;
   pipeline.estimator.boost_kp = config.estimator.boost_kp;
   pipeline.estimator.boost_duration_s = config.estimator.boost_duration_s;
   return pipeline;

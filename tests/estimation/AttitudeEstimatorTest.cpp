@@ -167,6 +167,40 @@ TEST(AttitudeEstimator, CollisionFlagLeavesTheAttitudeToTheGyro) {
   }
 }
 
+// After a hit the vehicle tumbles with its motors still at 1 g: the accelerometer reads the
+// thrust, (0, 0, -g) in body axes whatever the attitude, and the magnitude gate passes it. The
+// rate gate keeps that out: the estimate is the gyro's, exact; without the gate it is dragged
+// toward "level" by the whole tilt.
+TEST(AttitudeEstimator, ATumbleAtOneGOfThrustLeavesTheAttitudeToTheGyro) {
+  const Eigen::Vector3d rate(2.0, 0.5, 0.0);  // [rad/s], a post-impact roll (plant: ~2.2 rad/s)
+  for (const bool gated : {true, false}) {
+    AttitudeEstimatorConfig config;
+    if (!gated) {
+      config.accel_max_rate_rad_s = 100.0;
+    }
+    AttitudeEstimator estimator(config);
+    estimator.reset(Eigen::Quaterniond::Identity());
+    Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond step(Eigen::AngleAxisd(rate.norm() * 1e-3, rate.normalized()));
+    double worst = 0.0;
+    for (int i = 0; i <= 1000; ++i) {  // 1 s: more than 115 deg of roll
+      ImuSample sample;
+      sample.time_ns = 1'000'000'000 + i * kPeriod1kHz_ns;
+      sample.accel_m_s2 = Eigen::Vector3d(0.0, 0.0, -kGravity_m_s2);  // thrust only
+      sample.gyro_rad_s = rate;
+      estimator.update(sample, false);
+      worst = std::max(worst, tiltErrorDeg(estimator.estimate().q_world_from_body, truth));
+      truth = (truth * step).normalized();
+    }
+    if (gated) {
+      EXPECT_LT(worst, 0.2);
+      EXPECT_EQ(estimator.estimate().accel_rejected_samples, 1001U);
+    } else {
+      EXPECT_GT(worst, 10.0);  // the control: the thrust reading pulls the estimate
+    }
+  }
+}
+
 TEST(AttitudeEstimator, BoostReconvergesAFifteenDegreeErrorWithinHalfASecond) {
   const Eigen::Quaterniond truth = Eigen::Quaterniond::Identity();
   for (const bool boost : {true, false}) {
@@ -344,6 +378,7 @@ TEST(AttitudeEstimator, QuaternionStaysNormalisedOverAMillionSamples) {
 
 TEST(AttitudeEstimator, RepeatedOutOfOrderAndLateSamplesStayFinite) {
   AttitudeEstimatorConfig config;
+  config.accel_max_rate_rad_s = 2.0;  // the 1 rad/s below is not a tumble here
   AttitudeEstimator estimator(config);
   estimator.reset(Eigen::Quaterniond::Identity());
   SyntheticImu imu;
