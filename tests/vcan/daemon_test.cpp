@@ -176,15 +176,18 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   EXPECT_EQ(status.status, 0) << status.output;
   EXPECT_NE(status.output.find("state=armed"), std::string::npos) << status.output;
   EXPECT_EQ(ctl("arm").status, 1) << "arming twice must be refused";
-  // The ESCs report the commanded speed: idle is round(0.06 * 8191) = 491,
-  // which qrecover-emu's ESCs turn into 491 / 8191 of their 30000 rpm.
+  // The ESCs report the commanded speed: idle is round(0.06 * 8191) = 491, which qrecover-emu's
+  // motors turn into 491 / 8191 of their 30000 rpm at the nominal 16 V, scaled by the battery's
+  // voltage (a full 4S pack: up to 16.8 V, 5 % faster).
   std::smatch rpm;
   ASSERT_TRUE(
       std::regex_search(status.output, rpm, std::regex("rpm=([0-9]+),([0-9]+),([0-9]+),([0-9]+)")))
       << status.output;
   for (int motor = 1; motor <= 4; ++motor) {
-    EXPECT_NEAR(std::stod(rpm[static_cast<std::size_t>(motor)]), 491.0 / 8191.0 * 30000.0, 30.0)
-        << "motor " << motor;
+    const double nominal = 491.0 / 8191.0 * 30000.0;
+    const double reported = std::stod(rpm[static_cast<std::size_t>(motor)]);
+    EXPECT_GT(reported, 0.97 * nominal) << "motor " << motor;
+    EXPECT_LT(reported, 1.06 * nominal) << "motor " << motor;
   }
   // The bench tool refuses to run beside the daemon, which sends RawCommand.
   const auto bench =
@@ -209,7 +212,7 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   ASSERT_EQ(capture.drops(), 0U) << "the capture lost frames: its accounting would be void";
 
   const DaemonCounters counters = parseCounters(daemon_->output());
-  ASSERT_GT(counters.cycles, 2000U) << daemon_->output();
+  ASSERT_GT(counters.cycles, 1600U) << "past the stall at cycle 1500\n" << daemon_->output();
   EXPECT_GE(counters.missed, 30U) << "the 40 ms stall must show as missed periods";
   const std::vector<CanFrame> frames = capture.frames();
   const auto raw = fromDaemon(frames, kRawCommand);

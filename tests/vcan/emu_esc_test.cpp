@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -129,7 +130,9 @@ TEST(EmuVcan, EscsSpinUpOnCommandAndStopAbout250MsAfterTheLastOne) {
       nullptr, [&] { return all([](const can::EscReport& r) { return r.node_status_seen; }); },
       20 * kS));
 
-  // Armed, the zero command, then 4000 of 8191: 30000 rpm * 4000 / 8191 = 14650 rpm.
+  // Armed, the zero command, then 4000 of 8191: 30000 rpm * 4000 / 8191 = 14650 rpm at the
+  // motors' nominal 16 V, scaled by the battery voltage the ESC reports (the plant's motors: a
+  // full 4S pack at 16.8 V turns them 5 % faster).
   const std::array<std::int16_t, 4> zero{0, 0, 0, 0};
   const std::array<std::int16_t, 4> spin{4000, 4000, 4000, 4000};
   master.runUntil(
@@ -137,7 +140,10 @@ TEST(EmuVcan, EscsSpinUpOnCommandAndStopAbout250MsAfterTheLastOne) {
   const bool spun_up = master.runUntil(
       &spin,
       [&] {
-        return all([](const can::EscReport& r) { return r.rpm > 14'200 && r.rpm <= 14'700; });
+        return all([](const can::EscReport& r) {
+          const double expected = 30000.0 * 4000.0 / 8191.0 * double{r.voltage_v} / 16.0;
+          return r.voltage_v > 14.0F && std::abs(r.rpm - expected) < 0.02 * expected;
+        });
       },
       30 * kS);
   EXPECT_TRUE(spun_up) << "rpm " << master.link.report(0).rpm << " " << master.link.report(1).rpm

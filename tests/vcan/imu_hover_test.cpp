@@ -22,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -93,10 +94,12 @@ TEST(ImuHoverOnSpidev, SamplesArriveAtTheOdrAndTheTiltMatchesTheTruth) {
   std::this_thread::sleep_for(6s);  // the window judged below
   const auto status = runProgram({QRECOVERCTL_PATH, "--socket", socket, "status"}, 10s);
   EXPECT_NE(status.output.find("imu=ready"), std::string::npos) << status.output;
-  daemon.signal(SIGTERM);
-  ASSERT_EQ(daemon.wait(20s), 0) << daemon.output();
+  // The emulator first: its FIFO counts are then final while the daemon still reads.
   emulator.signal(SIGTERM);
   ASSERT_EQ(emulator.wait(20s), 0) << emulator.output();
+  std::this_thread::sleep_for(200ms);
+  daemon.signal(SIGTERM);
+  ASSERT_EQ(daemon.wait(20s), 0) << daemon.output();
 
   const CsvTable rec = CsvTable::read(record);
   const CsvTable gt = CsvTable::read(truth);
@@ -142,13 +145,40 @@ TEST(ImuHoverOnSpidev, SamplesArriveAtTheOdrAndTheTiltMatchesTheTruth) {
   std::printf("window %.3f s: expected %.1f samples, received %lld, lost to %lld overflows %lld\n",
               span_s, expected, received, overflows_in_window, lost_in_window);
   ASSERT_GT(span_s, 3.0);
+  // The driver stamps the newest sample with the cycle's start; in the VM the transfer can come
+  // milliseconds later, so the span is known to a few samples: 3 + 0.2 %.
+  const double tolerance = 3.0 + 0.002 * expected;
   if (overflows_in_window == 0) {
-    EXPECT_NEAR(static_cast<double>(received), expected, 3.0);
+    EXPECT_NEAR(static_cast<double>(received), expected, tolerance);
   } else {
     // An overflow loses what the FIFO held (counted) and what the full chip dropped (not
     // visible to the daemon): never more samples than the sensor took.
-    EXPECT_LE(static_cast<double>(received + lost_in_window), expected + 3.0);
+    EXPECT_LE(static_cast<double>(received + lost_in_window), expected + tolerance);
     EXPECT_GT(received + lost_in_window, 0);
+  }
+
+  // Exact accounting over the whole run, from the register model's counts: every record written
+  // into the FIFO was read by the daemon, dropped by the full chip, flushed, or is still there.
+  // Only the burst in flight when the emulator stopped may be missing.
+  std::smatch m;
+  const std::string emu_log = emulator.output();
+  ASSERT_TRUE(
+      std::regex_search(emu_log, m,
+                        std::regex("FIFO packets written ([0-9]+), dropped \\(overflow\\) "
+                                   "([0-9]+), flushed ([0-9]+), left in the FIFO ([0-9]+)")))
+      << emu_log;
+  const long long written = std::stoll(m[1]);
+  const long long dropped = std::stoll(m[2]);
+  const long long flushed = std::stoll(m[3]);
+  const long long left = std::stoll(m[4]);
+  const long long read_by_daemon = rec.integer(rec.rows() - 1, total);
+  const long long unaccounted = written - dropped - flushed - left - read_by_daemon;
+  std::printf("FIFO: written %lld = read %lld + dropped %lld + flushed %lld + left %lld + %lld\n",
+              written, read_by_daemon, dropped, flushed, left, unaccounted);
+  EXPECT_GE(unaccounted, 0);
+  EXPECT_LE(unaccounted, 128);
+  if (rec.integer(rec.rows() - 1, overflows) == 0) {
+    EXPECT_EQ(dropped, 0) << "the chip dropped records but the daemon counted no overflow";
   }
 
   // Tilt against the truth at the newest sample's time.

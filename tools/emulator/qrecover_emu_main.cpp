@@ -178,12 +178,15 @@ void printImuSummary(const qrecover::emu::VehicleEmulator& vehicle,
                      const qrecover::emu::CuseSpidev* cuse) {
   const auto& m = vehicle.imuRegisters().counters();
   std::printf(
-      "qrecover-emu: imu: samples pushed %llu, FIFO packets dropped (overflow) %llu, flushed %llu, "
-      "resets %llu, transfers %llu\n",
+      "qrecover-emu: imu: samples pushed %llu, FIFO packets written %llu, dropped (overflow) %llu, "
+      "flushed %llu, left in the FIFO %llu, resets %llu, transfers %llu\n",
       static_cast<unsigned long long>(vehicle.samplesPushed()),
+      static_cast<unsigned long long>(m.packets_written),
       static_cast<unsigned long long>(m.packets_dropped),
-      static_cast<unsigned long long>(m.packets_flushed), static_cast<unsigned long long>(m.resets),
-      static_cast<unsigned long long>(m.transfers));
+      static_cast<unsigned long long>(m.packets_flushed),
+      static_cast<unsigned long long>(vehicle.imuRegisters().fifoCountBytes() /
+                                      qrecover::spi::icm42688::kPacket3Bytes),
+      static_cast<unsigned long long>(m.resets), static_cast<unsigned long long>(m.transfers));
   if (cuse != nullptr) {
     const auto c = cuse->counters();
     std::printf(
