@@ -14,6 +14,8 @@ add_subdirectory(core)
 add_subdirectory(spi)
 add_subdirectory(plant)
 add_subdirectory(estimation)
+add_subdirectory(control)
+add_subdirectory(reach)
 
 # The code is formatted as .clang-format says.
 add_test(NAME clang_format COMMAND ${CMAKE_SOURCE_DIR}/tools/check-format)
