@@ -50,10 +50,11 @@ Eigen::Quaterniond quaternionAt(const CsvTable& t, std::size_t row, std::size_t 
       .normalized();
 }
 
-// Angle between the two attitudes' body z axes: the tilt error, blind to yaw.
+// The tilt error: the angle between the vertical as each attitude sees it, blind to yaw.
 double tiltErrorDeg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  const Eigen::Vector3d za = a * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d zb = b * Eigen::Vector3d::UnitZ();
+  // The world's vertical seen from each body: R^T e3 does not depend on yaw (R = Rz(yaw) R_tilt).
+  const Eigen::Vector3d za = a.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d zb = b.conjugate() * Eigen::Vector3d::UnitZ();
   return std::atan2(za.cross(zb).norm(), za.dot(zb)) * kRadToDeg;
 }
 
