@@ -45,7 +45,9 @@ class ForeignMaster {
   std::uint8_t tid_ = 0;
 };
 
-template <class Sink>
+/// Imu: ReadyImu (ready from the first cycle) or ModelImu (the real ImuPipeline over the
+/// ICM-42688-P register model); either is built from the configuration.
+template <class Sink, class Imu = ReadyImu>
 class LoopHarness {
  public:
   static constexpr std::int64_t kStartNs = 5 * kS;  // not 0: a stamp of 0 means "none"
@@ -58,6 +60,7 @@ class LoopHarness {
         link_(core_port_, can::escLinkConfigFrom(config)),
         escs_{makeEsc(0), makeEsc(1), makeEsc(2), makeEsc(3)},
         foreign_(bus_.addPort()),
+        imu_(config),
         core_(loopCoreConfigFrom(config), clock_, imu_, link_, commands_, sink_) {
     bus_.setTime(clock_.nowNs());
   }
@@ -93,7 +96,7 @@ class LoopHarness {
   can::EscLink& link() noexcept { return link_; }
   FakeEsc& esc(std::size_t motor) noexcept { return escs_[motor]; }
   ForeignMaster& foreign() noexcept { return foreign_; }
-  ReadyImu& imu() noexcept { return imu_; }
+  Imu& imu() noexcept { return imu_; }
   LoopCore& core() noexcept { return core_; }
   Sink& sink() noexcept { return sink_; }
   const config::Config& config() const noexcept { return config_; }
@@ -113,7 +116,7 @@ class LoopHarness {
   std::array<FakeEsc, 4> escs_;
   ForeignMaster foreign_;
   rt::SpscRing<Command> commands_{64};
-  ReadyImu imu_;
+  Imu imu_;
   Sink sink_;
   LoopCore core_;
 };

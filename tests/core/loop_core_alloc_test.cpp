@@ -11,6 +11,7 @@
 #include <new>
 
 #include "tests/core/LoopHarness.hpp"
+#include "tests/core/ModelImu.hpp"
 #include "tests/support/AllocationCounter.hpp"
 
 namespace qrecover::daemon::test {
@@ -55,9 +56,16 @@ TEST(LoopCoreAlloc, CounterSeesAllocations) {
 }
 
 TEST(LoopCoreAlloc, HundredThousandStepsAllocateNothing) {
-  auto harness = std::make_unique<LoopHarness<CountingSink>>();
-  LoopHarness<CountingSink>& h = *harness;
-  h.steps(100);  // warm-up
+  // With the real IMU stage: the driver reads the register model's FIFO every cycle and the
+  // estimator integrates every sample.
+  auto harness = std::make_unique<LoopHarness<CountingSink, ModelImu>>();
+  LoopHarness<CountingSink, ModelImu>& h = *harness;
+  int warmup = 0;
+  while (h.core().imu().status != ImuStatus::kReady && warmup < 5000) {
+    h.step();  // warm-up: the sensor brought up and the gyro bias measured
+    ++warmup;
+  }
+  ASSERT_EQ(h.core().imu().status, ImuStatus::kReady);
 
   constexpr std::int64_t kSteps = 100'000;
   const Counts before = snapshot();
@@ -94,11 +102,12 @@ TEST(LoopCoreAlloc, HundredThousandStepsAllocateNothing) {
 
   EXPECT_EQ(after.allocations - before.allocations, 0U);
   EXPECT_EQ(after.deallocations - before.deallocations, 0U);
-  EXPECT_EQ(h.sink().cycles, static_cast<std::uint64_t>(kSteps) + 100U);
+  EXPECT_EQ(h.sink().cycles, static_cast<std::uint64_t>(kSteps + warmup));
   EXPECT_GT(h.sink().events, 0U);
   // Every state was reached, so every path of step() ran inside the measured region.
   EXPECT_EQ(h.sink().states_seen, 0b1111U);
-  EXPECT_EQ(h.link().counters().raw_commands_sent, static_cast<std::uint64_t>(kSteps) + 100U);
+  EXPECT_EQ(h.link().counters().raw_commands_sent, static_cast<std::uint64_t>(kSteps + warmup));
+  EXPECT_GT(h.core().imu().samples_total, static_cast<std::uint64_t>(kSteps) * 9U / 10U);
 }
 
 }  // namespace

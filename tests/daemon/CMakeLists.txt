@@ -32,3 +32,8 @@ set_tests_properties(qrecoverd_refuses_to_start_without_realtime
 qrecover_add_gtest(period_scheduler_test
   SOURCES period_scheduler_test.cpp
   LABELS unit)
+
+qrecover_add_gtest(cycle_csv_recorder_test
+  SOURCES cycle_csv_recorder_test.cpp
+  LIBS qrecover_shell
+  LABELS unit)

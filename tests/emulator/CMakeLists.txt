@@ -33,3 +33,15 @@ set_tests_properties(qrecover_emu_help qrecover_emu_requires_config
   qrecover_emu_rejects_unknown_arguments qrecover_emu_rejects_a_bad_duration
   qrecover_emu_rejects_a_missing_config qrecover_emu_fails_without_the_interface
   PROPERTIES LABELS unit)
+
+# A bad scenario is refused with file:line:column, the key and the allowed range, before any I/O.
+add_test(NAME qrecover_emu_rejects_a_bad_scenario
+  COMMAND ${expect} 1 "bad_restitution.toml:5:5: physics.e = 1.4 is out of range"
+          $<TARGET_FILE:qrecover-emu> --config ${shipped_config}
+          --scenario ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_restitution.toml)
+set_tests_properties(qrecover_emu_rejects_a_bad_scenario PROPERTIES LABELS unit)
+
+qrecover_add_gtest(vehicle_emulator_test
+  SOURCES VehicleEmulatorTest.cpp
+  LIBS qrecover_vehicle_emulator
+  LABELS unit)
