@@ -16,6 +16,7 @@ add_subdirectory(plant)
 add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(imu_path)
+add_subdirectory(sim)
 add_subdirectory(reach)
 
 # The code is formatted as .clang-format says.

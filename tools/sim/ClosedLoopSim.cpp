@@ -1,0 +1,95 @@
+#include "tools/sim/ClosedLoopSim.hpp"
+
+#include <algorithm>
+
+#include "can/esc/EscLinkFromConfig.hpp"
+#include "tools/plant/PrescribedMotion.hpp"
+
+namespace qrecover::sim {
+namespace {
+
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+
+std::array<emu::EmulatedEscConfig, emu::EscBank::kEscCount> escConfigsOf(
+    const config::Config& config) {
+  std::array<emu::EmulatedEscConfig, emu::EscBank::kEscCount> escs{};
+  for (std::size_t motor = 0; motor < escs.size(); ++motor) {
+    escs[motor].node_id = static_cast<std::uint8_t>(config.esc.node_ids[motor]);
+    escs[motor].esc_index = static_cast<std::uint8_t>(config.esc.esc_index[motor]);
+  }
+  return escs;
+}
+
+}  // namespace
+
+plant::Scenario ClosedLoopSim::withImuOf(const config::Config& config, plant::Scenario scenario) {
+  // As qrecover-emu does: the sensor sits where the daemon's configuration says.
+  scenario.imu.odr_hz = config.imu.odr_hz;
+  scenario.imu.body_from_sensor = plant::quaternionFromEuler(config.imu.rotation_deg[0] * kDegToRad,
+                                                             config.imu.rotation_deg[1] * kDegToRad,
+                                                             config.imu.rotation_deg[2] * kDegToRad)
+                                      .toRotationMatrix();
+  scenario.imu.lever_arm_body_m = {config.imu.lever_arm_m[0], config.imu.lever_arm_m[1],
+                                   config.imu.lever_arm_m[2]};
+  return scenario;
+}
+
+ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario& scenario,
+                             RecordObserver observer, std::int64_t start_ns)
+    : config_(config),
+      period_ns_(1'000'000'000 / std::max(config.loop.rate_hz, 1)),
+      start_ns_(start_ns),
+      clock_(start_ns),
+      esc_port_(bus_.addPort()),
+      loop_port_(bus_.addPort()),
+      escs_(esc_port_, escConfigsOf(config)),
+      plant_(withImuOf(config, scenario), start_ns),
+      vehicle_(plant_, {}, start_ns),
+      link_(loop_port_, can::escLinkConfigFrom(config)),
+      imu_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
+      sink_(std::move(observer)),
+      core_(daemon::loopCoreConfigFrom(config), clock_, imu_, link_, commands_, sink_) {
+  bus_.setTime(start_ns);
+}
+
+void ClosedLoopSim::step() {
+  clock_.advance(period_ns_);
+  const std::int64_t now_ns = clock_.nowNs();
+  bus_.setTime(now_ns);
+  vehicle_.advanceTo(now_ns);
+  const plant::Quadrotor& quad = vehicle_.quadrotor();
+  const std::array<double, 4> rpm = quad.motorSpeedsRpm();
+  const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
+  const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
+  for (std::size_t i = 0; i < emu::EscBank::kEscCount; ++i) {
+    escs_.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
+  }
+  escs_.step(now_ns);
+  core_.step();
+  vehicle_.setEscOutputs({escs_.esc(0).outputCommand(), escs_.esc(1).outputCommand(),
+                          escs_.esc(2).outputCommand(), escs_.esc(3).outputCommand()});
+}
+
+void ClosedLoopSim::steps(std::int64_t count) {
+  for (std::int64_t i = 0; i < count; ++i) {
+    step();
+  }
+}
+
+bool ClosedLoopSim::runUntil(const std::function<bool()>& done, double limit_s) {
+  const auto limit_ns = static_cast<std::int64_t>(limit_s * 1e9);
+  const std::int64_t until_ns = clock_.nowNs() + limit_ns;
+  while (clock_.nowNs() < until_ns) {
+    if (done()) {
+      return true;
+    }
+    step();
+  }
+  return done();
+}
+
+double ClosedLoopSim::elapsedS() const noexcept {
+  return static_cast<double>(clock_.nowNs() - start_ns_) * 1e-9;
+}
+
+}  // namespace qrecover::sim
