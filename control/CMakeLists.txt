@@ -1,4 +1,11 @@
-# control/: mode logic, attitude and rate control, allocation, pure (no I/O,
-# clocks or allocation in step functions). Filled by the recovery issue.
-add_library(qrecover_control INTERFACE)
-target_link_libraries(qrecover_control INTERFACE Eigen3::Eigen)
+# control/: attitude and rate control, collective thrust, allocation and the motor model (issue
+# 5), pure (no I/O, clocks or allocation in step functions). The mode logic joins later.
+add_library(qrecover_control STATIC
+  AttitudeController.cpp
+  AttitudeThrustController.cpp
+  CollectiveThrust.cpp
+  MotorModel.cpp
+  RateController.cpp
+  ThrustAllocation.cpp)
+qrecover_target_defaults(qrecover_control)
+target_link_libraries(qrecover_control PUBLIC Eigen3::Eigen)

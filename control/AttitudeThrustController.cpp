@@ -1,0 +1,118 @@
+#include "control/AttitudeThrustController.hpp"
+
+#include <numbers>
+
+namespace qrecover::control {
+namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+RateControllerParams rateParams(const AttitudeThrustConfig& config,
+                                const ControlProfileParams& profile) {
+  RateControllerParams params;
+  params.rate_gain_1_s = profile.rate_gain_1_s;
+  params.integral_gain_1_s2 = profile.rate_integral_gain_1_s2;
+  params.integral_limit_n_m = profile.rate_integral_limit_n_m;
+  params.inertia_kg_m2 = config.airframe.inertia_kg_m2.asDiagonal();
+  return params;
+}
+
+MotorModelParams motorParams(const ControlAirframe& airframe) {
+  MotorModelParams params;
+  params.max_thrust_n = airframe.max_thrust_per_motor_n;
+  params.nominal_voltage_v = airframe.nominal_voltage_v;
+  params.idle_raw = airframe.idle_raw;
+  return params;
+}
+
+}  // namespace
+
+AttitudeThrustConfig defaultAttitudeThrustConfig() {
+  AttitudeThrustConfig config;
+  // NORMAL: PX4's gains and limits.
+  config.normal.rate_limit_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * kDegToRad;
+  config.normal.allow_collective_increase = true;
+  config.normal.cut_collective_when_inverted = false;
+  // RECOVERY: faster attitude loop and 1000 deg/s roll/pitch, so a 180 deg error is taken at
+  // about 2 k = 16 rad/s (920 deg/s) instead of crawling at 220 deg/s; the collective rises for
+  // torque room (at the idle floor there is none otherwise) and is cut while inverted.
+  config.recovery.attitude_gain_1_s = Eigen::Vector3d(8.0, 8.0, 2.8);
+  config.recovery.rate_limit_rad_s = Eigen::Vector3d(1000.0, 1000.0, 200.0) * kDegToRad;
+  config.recovery.allow_collective_increase = true;
+  config.recovery.cut_collective_when_inverted = true;
+  return config;
+}
+
+AttitudeThrustConfig baselineAttitudeThrustConfig() {
+  AttitudeThrustConfig config;
+  config.normal.rate_limit_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * kDegToRad;
+  config.normal.allow_collective_increase = false;
+  config.normal.cut_collective_when_inverted = false;
+  config.recovery = config.normal;
+  return config;
+}
+
+AttitudeThrustController::AttitudeThrustController(const AttitudeThrustConfig& config)
+    : config_(config),
+      allocator_(
+          MixerGeometry{config.airframe.arm_length_m, config.airframe.yaw_torque_per_thrust_m}),
+      motor_model_(motorParams(config.airframe)) {
+  attitude_.setSignHysteresis(config_.sign_hysteresis);
+  applyProfile(ControlProfile::kNormal);
+}
+
+void AttitudeThrustController::applyProfile(ControlProfile profile) {
+  const ControlProfileParams& p =
+      profile == ControlProfile::kRecovery ? config_.recovery : config_.normal;
+  attitude_.setProportionalGain(p.attitude_gain_1_s, p.yaw_weight);
+  attitude_.setRateLimit(p.rate_limit_rad_s);
+  // Keeps the integral: a profile switch alone is no reason to drop it.
+  rate_.setParams(rateParams(config_, p));
+  profile_ = profile;
+}
+
+void AttitudeThrustController::reset() {
+  attitude_.resetMemory();
+  rate_.resetIntegral();
+  last_saturated_ = {false, false, false};
+}
+
+ControlOutput AttitudeThrustController::step(const ControlInput& input) {
+  if (input.profile != profile_) {
+    applyProfile(input.profile);
+  }
+  const ControlProfileParams& p =
+      profile_ == ControlProfile::kRecovery ? config_.recovery : config_.normal;
+  ControlOutput out;
+
+  attitude_.setAttitudeSetpoint(input.q_setpoint);
+  out.rate_setpoint_rad_s = attitude_.update(input.q_world_from_body);
+  out.attitude = attitude_.lastTerms();
+
+  out.rate = rate_.update(out.rate_setpoint_rad_s, input.rate_rad_s, input.dt_s, last_saturated_);
+  out.torque_setpoint_n_m = out.rate.torque_n_m;
+
+  out.voltage_used_v = motor_model_.usableVoltage(input.battery_voltage_v);
+  const ThrustLimits limits = motor_model_.limits(out.voltage_used_v);
+  out.collective_setpoint_n = input.collective_thrust_n;
+  if (p.cut_collective_when_inverted) {
+    out.collective_setpoint_n = recoveryCollective(p.collective, input.collective_thrust_n,
+                                                   4.0 * limits.min_n, input.q_world_from_body);
+  }
+
+  const AllocationResult allocation = allocator_.allocate(
+      out.torque_setpoint_n_m, out.collective_setpoint_n, limits, p.allow_collective_increase);
+  out.thrust_n = allocation.thrust_n;
+  out.torque_allocated_n_m = allocation.torque_n_m;
+  out.collective_allocated_n = allocation.collective_n;
+  out.allocation = allocation.status;
+  last_saturated_ = allocation.status.axisSaturated();
+
+  for (std::size_t i = 0; i < 4; ++i) {
+    out.command_0_1.at(i) = motor_model_.commandFor(out.thrust_n.at(i), out.voltage_used_v);
+    out.raw_command.at(i) = motor_model_.rawCommand(out.command_0_1.at(i));
+  }
+  return out;
+}
+
+}  // namespace qrecover::control

@@ -1,0 +1,162 @@
+#include "control/FlightModes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace qrecover::control {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+
+double secondsSince(std::int64_t then_ns, std::int64_t now_ns) noexcept {
+  return static_cast<double>(now_ns - then_ns) / kNsPerS;
+}
+
+}  // namespace
+
+const char* toString(FlightMode mode) noexcept {
+  switch (mode) {
+    case FlightMode::kNormal:
+      return "NORMAL";
+    case FlightMode::kCollision:
+      return "COLLISION";
+    case FlightMode::kIdling:
+      return "IDLING";
+    case FlightMode::kRecovery:
+      return "RECOVERY";
+  }
+  return "?";
+}
+
+const char* toString(ModeCause cause) noexcept {
+  switch (cause) {
+    case ModeCause::kNone:
+      return "none";
+    case ModeCause::kCollisionDetected:
+      return "collision_detected";
+    case ModeCause::kContactEnded:
+      return "contact_ended";
+    case ModeCause::kCollisionTimeout:
+      return "collision_timeout";
+    case ModeCause::kGuardHolds:
+      return "guard_holds";
+    case ModeCause::kIdlingTimeout:
+      return "idling_timeout";
+    case ModeCause::kTargetReached:
+      return "target_reached";
+    case ModeCause::kReset:
+      return "reset";
+  }
+  return "?";
+}
+
+GuardState tiltCoordinates(const Eigen::Quaterniond& q_world_from_body,
+                           const Eigen::Vector3d& rate_rad_s) noexcept {
+  // The world's down in body axes, and the shortest rotation (about a horizontal body axis)
+  // taking the body's z axis onto it.
+  const Eigen::Vector3d down_body = q_world_from_body.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ().cross(down_body);  // (-d_y, d_x, 0)
+  const double angle = std::atan2(axis.norm(), down_body.z());             // [0, pi]
+  GuardState state;
+  if (axis.norm() > 1e-12) {
+    // The body's tilt is the rotation from level to now: the opposite of this one.
+    state.tilt_rad = -angle * axis.head<2>() / axis.norm();
+  } else if (down_body.z() < 0.0) {
+    state.tilt_rad = {3.14159265358979323846, 0.0};  // upside down: about body x by convention
+  }
+  state.rate_rad_s = rate_rad_s.head<2>();
+  return state;
+}
+
+double IdlingTargetBox::value(const GuardState& state) const noexcept {
+  // Inside on either axis suffices: the paper gives the same box for roll and pitch, and a hit
+  // tumbles the vehicle about one of them; the other axis must be near level.
+  double best = 1e9;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double tilt = state.tilt_rad[axis];
+    const double sign = tilt >= 0.0 ? 1.0 : -1.0;
+    const double rate_toward_level = sign * state.rate_rad_s[axis];  // negative: returning
+    const double d_tilt =
+        std::abs(std::abs(tilt) - box_.tilt_center_rad) / box_.tilt_half_width_rad;
+    const double d_rate =
+        std::abs(rate_toward_level - box_.rate_center_rad_s) / box_.rate_half_width_rad_s;
+    const double other_tilt = std::abs(state.tilt_rad[1 - axis]) / box_.tilt_half_width_rad;
+    best = std::min(best, std::max({d_tilt, d_rate, other_tilt}) - 1.0);
+  }
+  return best;
+}
+
+FlightModes::FlightModes(const FlightModesConfig& config, const ReachabilityGuard& guard) noexcept
+    : config_(config), guard_(guard) {}
+
+ModeTransition FlightModes::enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept {
+  const ModeTransition transition{
+      .from = mode_, .to = to, .cause = cause, .guard_value = guard_value_};
+  mode_ = to;
+  entered_ns_ = now_ns;
+  in_target_since_ns_ = -1;
+  return transition;
+}
+
+bool FlightModes::inTargetSet(const GuardState& state) const noexcept {
+  return state.tilt_rad.cwiseAbs().maxCoeff() <= config_.target_tilt_rad &&
+         state.rate_rad_s.cwiseAbs().maxCoeff() <= config_.target_rate_rad_s;
+}
+
+ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
+  const std::int64_t now = in.now_ns;
+  const double in_mode_s = secondsSince(entered_ns_, now);
+  guard_value_ = 0.0;
+  switch (mode_) {
+    case FlightMode::kNormal:
+      if (in.collision_detected) {
+        return enter(FlightMode::kCollision, ModeCause::kCollisionDetected, now);
+      }
+      break;
+    case FlightMode::kCollision: {
+      const bool ended = !in.contact_active;
+      if (ended || in_mode_s >= config_.collision_max_s) {
+        const ModeCause cause = ended ? ModeCause::kContactEnded : ModeCause::kCollisionTimeout;
+        // A weak collision goes straight to RECOVERY (paper §3.3: "the second mode does not
+        // appear").
+        return enter(in.strong_collision ? FlightMode::kIdling : FlightMode::kRecovery, cause, now);
+      }
+      break;
+    }
+    case FlightMode::kIdling:
+      guard_value_ = guard_.value(in.state);
+      if (!in.contact_active && guard_value_ <= 0.0) {
+        return enter(FlightMode::kRecovery, ModeCause::kGuardHolds, now);
+      }
+      if (in_mode_s >= config_.idling_timeout_s) {
+        return enter(FlightMode::kRecovery, ModeCause::kIdlingTimeout, now);
+      }
+      break;
+    case FlightMode::kRecovery:
+      if (in.collision_detected) {
+        return enter(FlightMode::kCollision, ModeCause::kCollisionDetected, now);
+      }
+      if (inTargetSet(in.state)) {
+        if (in_target_since_ns_ < 0) {
+          in_target_since_ns_ = now;
+        }
+        if (secondsSince(in_target_since_ns_, now) >= config_.target_dwell_s) {
+          return enter(FlightMode::kNormal, ModeCause::kTargetReached, now);
+        }
+      } else {
+        in_target_since_ns_ = -1;
+      }
+      break;
+  }
+  return ModeTransition{.from = mode_, .to = mode_, .cause = ModeCause::kNone};
+}
+
+ModeTransition FlightModes::reset(std::int64_t now_ns) noexcept {
+  if (mode_ == FlightMode::kNormal) {
+    return ModeTransition{};
+  }
+  guard_value_ = 0.0;
+  return enter(FlightMode::kNormal, ModeCause::kReset, now_ns);
+}
+
+}  // namespace qrecover::control

@@ -1,0 +1,168 @@
+#pragma once
+// The paper's hybrid collision-recovery automaton (§2.1, §3.3, Fig. 4) as explicit tables: four
+// flight modes while the vehicle is armed, one step per loop cycle, every transition an event
+// with its cause. The vehicle's own automaton (DISARMED, ARMED, FAILSAFE, KILLED; daemon/core)
+// sits above it: these modes exist only while ARMED.
+//
+//   NORMAL ----collision detected----------------------------------------------> COLLISION
+//   COLLISION --contact ended (or collision_max_s), weak collision-------------> RECOVERY
+//   COLLISION --contact ended (or collision_max_s), strong collision-----------> IDLING
+//   IDLING ----contact ended and the reachability guard holds------------------> RECOVERY
+//   IDLING ----idling_timeout_s------------------------------------------------> RECOVERY
+//   RECOVERY --inside the recovery target set for target_dwell_s---------------> NORMAL
+//   RECOVERY --collision detected (a second impact)---------------------------> COLLISION
+//
+// Entry actions (what the loop's controller does in each mode):
+//   NORMAL     track the operator's attitude-and-thrust setpoint (normal limits)
+//   COLLISION  the controller's output off; every motor held at the idle floor, never stopped (a
+//              stopped sensorless motor needs about 0.1 s to restart)
+//   IDLING     every motor at the idling throttle while the vehicle rotates freely
+//   RECOVERY   the recovery controller drives the attitude to level (recovery limits), the yaw
+//              held where it was at the collision
+//
+// The IDLING -> RECOVERY guard is a reachable-set test behind ReachabilityGuard. Until the HJ
+// tables land, the placeholder is the paper's idling target box (IdlingTargetBox).
+//
+// Pure: no clock (time in the inputs), no I/O, no allocation.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+
+namespace qrecover::control {
+
+enum class FlightMode : std::uint8_t { kNormal, kCollision, kIdling, kRecovery };
+inline constexpr std::size_t kFlightModeCount = 4;
+
+/// Why a mode changed.
+enum class ModeCause : std::uint8_t {
+  kNone,
+  kCollisionDetected,  ///< the detector fired (NORMAL or RECOVERY -> COLLISION)
+  kContactEnded,       ///< COLLISION left once the impact's residual fell back
+  kCollisionTimeout,   ///< COLLISION left after collision_max_s although contact went on
+  kGuardHolds,         ///< IDLING -> RECOVERY: contact over and inside the capture set
+  kIdlingTimeout,      ///< IDLING -> RECOVERY after idling_timeout_s
+  kTargetReached,      ///< RECOVERY -> NORMAL: in the target set for the dwell
+  kReset,              ///< back to NORMAL because the vehicle was (re)armed
+};
+
+const char* toString(FlightMode mode) noexcept;
+const char* toString(ModeCause cause) noexcept;
+
+/// The state the guards see, in per-axis tilt coordinates (see tiltCoordinates()).
+struct GuardState {
+  /// Tilt about the body x and y axes [rad], each in [-pi, pi]: the rotation vector of the
+  /// shortest rotation taking the body's z axis to the world's down, in body axes.
+  Eigen::Vector2d tilt_rad = Eigen::Vector2d::Zero();
+  /// Body rates about x and y [rad/s].
+  Eigen::Vector2d rate_rad_s = Eigen::Vector2d::Zero();
+};
+
+/// Per-axis tilt coordinates of an attitude and rate: the tilt as a rotation vector about
+/// horizontal body axes (yaw does not enter), so a 110 deg roll reads (1.92, 0); Euler pitch,
+/// limited to +-90 deg, could not express the paper's idling set. At exactly 180 deg (upside down)
+/// the axis is taken about body x.
+GuardState tiltCoordinates(const Eigen::Quaterniond& q_world_from_body,
+                           const Eigen::Vector3d& rate_rad_s) noexcept;
+
+/// The IDLING -> RECOVERY guard: whether the recovery controller, switched on in `state`, reaches
+/// the recovery target (the capture set), and by how much (negative inside, as a level-set value).
+class ReachabilityGuard {
+ public:
+  virtual ~ReachabilityGuard() = default;
+  [[nodiscard]] virtual double value(const GuardState& state) const noexcept = 0;
+  [[nodiscard]] bool inside(const GuardState& state) const noexcept { return value(state) <= 0.0; }
+
+ protected:
+  ReachabilityGuard() = default;
+  ReachabilityGuard(const ReachabilityGuard&) = default;
+  ReachabilityGuard& operator=(const ReachabilityGuard&) = default;
+};
+
+/// The placeholder guard until the HJ tables: the paper's idling target set (§3.3), per axis
+/// |theta| = 110 +- 20 deg with the rate turning it back toward level at 180 +- 85 deg/s
+/// (theta_dot = -180 deg/s for theta = +110 deg), on either axis; level itself (|theta| below the
+/// box) counts as inside too. The value is the largest normalised distance outside the box (<= 0
+/// inside).
+class IdlingTargetBox final : public ReachabilityGuard {
+ public:
+  struct Box {
+    double tilt_center_rad = 110.0 * 3.14159265358979323846 / 180.0;
+    double tilt_half_width_rad = 20.0 * 3.14159265358979323846 / 180.0;
+    double rate_center_rad_s = -180.0 * 3.14159265358979323846 / 180.0;  ///< toward level
+    double rate_half_width_rad_s = 85.0 * 3.14159265358979323846 / 180.0;
+  };
+  IdlingTargetBox() noexcept = default;
+  explicit IdlingTargetBox(const Box& box) noexcept : box_(box) {}
+  [[nodiscard]] double value(const GuardState& state) const noexcept override;
+
+ private:
+  Box box_{};
+};
+
+struct FlightModesConfig {
+  /// Longest COLLISION [s], range [0.005, 1]: contact that goes on (a vehicle pressed against the
+  /// wall) must not keep the controller off for good.
+  double collision_max_s = 0.05;
+  /// Longest IDLING [s], range [0, 2]: if the guard never holds, recover anyway.
+  double idling_timeout_s = 0.3;
+  /// The recovery target set (paper §3.3): tilt within this on each axis [rad] ...
+  double target_tilt_rad = 3.0 * 3.14159265358979323846 / 180.0;
+  /// ... and rates within this on each axis [rad/s] ...
+  double target_rate_rad_s = 15.0 * 3.14159265358979323846 / 180.0;
+  /// ... for this long [s], range [0, 1].
+  double target_dwell_s = 0.05;
+};
+
+/// What the automaton sees each cycle.
+struct FlightModeInputs {
+  std::int64_t now_ns = 0;
+  bool collision_detected = false;  ///< the detector's edge this cycle (one per impact)
+  bool contact_active = false;      ///< the detector's residual still above its threshold
+  bool strong_collision = false;    ///< the strength estimate says IDLING
+  GuardState state{};               ///< attitude and rates in tilt coordinates
+};
+
+struct ModeTransition {
+  FlightMode from = FlightMode::kNormal;
+  FlightMode to = FlightMode::kNormal;
+  ModeCause cause = ModeCause::kNone;
+  /// The guard's value at the transition (IDLING -> RECOVERY), else 0.
+  double guard_value = 0.0;
+};
+
+class FlightModes {
+ public:
+  /// The guard is kept by reference and must outlive the automaton.
+  FlightModes(const FlightModesConfig& config, const ReachabilityGuard& guard) noexcept;
+
+  /// One cycle; returns the transition taken this cycle (to == from and cause kNone if none). At
+  /// most one transition per cycle: a mode is always held for at least one cycle.
+  ModeTransition step(const FlightModeInputs& inputs) noexcept;
+
+  /// Back to NORMAL (the vehicle was disarmed or armed again); a transition if it was elsewhere.
+  ModeTransition reset(std::int64_t now_ns) noexcept;
+
+  [[nodiscard]] FlightMode mode() const noexcept { return mode_; }
+  /// When the current mode was entered [ns].
+  [[nodiscard]] std::int64_t enteredNs() const noexcept { return entered_ns_; }
+  /// The guard's value this cycle (what the telemetry shows; 0 outside IDLING).
+  [[nodiscard]] double guardValue() const noexcept { return guard_value_; }
+  /// Whether the estimator must not trust its accelerometer: from COLLISION until NORMAL again
+  /// (an impact, a free tumble and a recovery read anything but gravity).
+  [[nodiscard]] bool accelerometerUntrusted() const noexcept {
+    return mode_ != FlightMode::kNormal;
+  }
+
+ private:
+  ModeTransition enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool inTargetSet(const GuardState& state) const noexcept;
+
+  FlightModesConfig config_;
+  const ReachabilityGuard& guard_;
+  FlightMode mode_ = FlightMode::kNormal;
+  std::int64_t entered_ns_ = 0;
+  std::int64_t in_target_since_ns_ = -1;
+  double guard_value_ = 0.0;
+};
+
+}  // namespace qrecover::control

@@ -1,0 +1,58 @@
+#pragma once
+// The rate controller of the paper (§4.2, eq. 17):
+//   tau_des = J (k_r (.) (omega_des - omega)) + omega x J omega + tau_i
+// with an optional integral tau_i' = J (k_i (.) (omega_des - omega)) and its anti-windup: each
+// axis's integral is clamped to a limit and frozen while the allocation reported that axis
+// saturated at the previous step (it could not deliver the torque asked, so integrating more
+// only winds up). The paper has no integral: k_i = 0 by default. Pure: no I/O, no clock (the step
+// is passed in), no allocation.
+#include <Eigen/Core>
+#include <array>
+
+namespace qrecover::control {
+
+struct RateControllerParams {
+  /// Rate gain k_r per body axis (roll, pitch, yaw) [1/s], each in (0, 100]: the rate error
+  /// decays as exp(-k_r t) while the torque is not saturated. 20/s is twice the inverse of the
+  /// 25 ms motor lag (REFERENCE.md §1) apart: damping about 0.7 with that lag.
+  Eigen::Vector3d rate_gain_1_s{20.0, 20.0, 10.0};
+  /// Integral gain k_i per axis [1/s^2], each in [0, 1000]; 0 = no integral (eq. 17).
+  Eigen::Vector3d integral_gain_1_s2 = Eigen::Vector3d::Zero();
+  /// Limit of |tau_i| per axis [N m], each >= 0.
+  Eigen::Vector3d integral_limit_n_m{0.05, 0.05, 0.02};
+  /// Body inertia J [kg m^2], symmetric positive definite (paper airframe by default).
+  Eigen::Matrix3d inertia_kg_m2 = Eigen::Vector3d(2.4e-3, 2.4e-3, 3.8e-3).asDiagonal();
+};
+
+/// What one update computed.
+struct RateControlTerms {
+  Eigen::Vector3d torque_n_m = Eigen::Vector3d::Zero();      ///< tau_des [N m], body
+  Eigen::Vector3d integral_n_m = Eigen::Vector3d::Zero();    ///< tau_i after the update [N m]
+  std::array<bool, 3> integral_frozen{false, false, false};  ///< per axis, by the allocation
+};
+
+class RateController {
+ public:
+  explicit RateController(const RateControllerParams& params = RateControllerParams{})
+      : params_(params) {}
+
+  void setParams(const RateControllerParams& params) { params_ = params; }
+  [[nodiscard]] const RateControllerParams& params() const { return params_; }
+
+  /// eq. 17. rate_setpoint and rate in body axes [rad/s]; dt_s the time since the previous update
+  /// [s], in [0, 0.1] (only the integral uses it); axis_saturated: roll, pitch, yaw saturated in
+  /// the allocation of the previous step (freezes that axis's integral).
+  RateControlTerms update(const Eigen::Vector3d& rate_setpoint_rad_s,
+                          const Eigen::Vector3d& rate_rad_s, double dt_s,
+                          const std::array<bool, 3>& axis_saturated);
+
+  /// Zeroes the integral (on entry to a mode).
+  void resetIntegral() { integral_n_m_.setZero(); }
+  [[nodiscard]] const Eigen::Vector3d& integral() const { return integral_n_m_; }
+
+ private:
+  RateControllerParams params_;
+  Eigen::Vector3d integral_n_m_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace qrecover::control

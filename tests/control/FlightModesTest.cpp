@@ -1,0 +1,199 @@
+// The hybrid collision-recovery automaton (control/FlightModes): every edge of the table, the
+// guards, the timeouts, the target set's dwell, a second impact during recovery, and the tilt
+// coordinates the guard works in.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/FlightModes.hpp"
+
+namespace qrecover::control {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr std::int64_t kMs = 1'000'000;
+
+/// A guard that holds or not, as the test says.
+class FixedGuard final : public ReachabilityGuard {
+ public:
+  double value(const GuardState& /*state*/) const noexcept override { return value_; }
+  double value_ = 1.0;
+};
+
+GuardState level() {
+  return GuardState{};
+}
+GuardState rolled(double tilt_deg, double rate_deg_s) {
+  GuardState s;
+  s.tilt_rad = {tilt_deg * kDeg, 0.0};
+  s.rate_rad_s = {rate_deg_s * kDeg, 0.0};
+  return s;
+}
+
+struct Rig {
+  FixedGuard guard;
+  FlightModes modes{FlightModesConfig{}, guard};
+  std::int64_t t = 0;
+  ModeTransition step(bool detected, bool contact, bool strong, const GuardState& s) {
+    t += kMs;
+    return modes.step({.now_ns = t,
+                       .collision_detected = detected,
+                       .contact_active = contact,
+                       .strong_collision = strong,
+                       .state = s});
+  }
+};
+
+TEST(FlightModes, AWeakCollisionGoesStraightToRecoveryThenNormal) {
+  Rig r;
+  EXPECT_EQ(r.step(false, false, false, level()).cause, ModeCause::kNone);
+  const ModeTransition hit = r.step(true, true, false, rolled(10, 200));
+  EXPECT_EQ(hit.from, FlightMode::kNormal);
+  EXPECT_EQ(hit.to, FlightMode::kCollision);
+  EXPECT_EQ(hit.cause, ModeCause::kCollisionDetected);
+  EXPECT_TRUE(r.modes.accelerometerUntrusted());
+  EXPECT_EQ(r.step(false, true, false, rolled(20, 200)).cause, ModeCause::kNone);
+  const ModeTransition ended = r.step(false, false, false, rolled(25, 200));
+  EXPECT_EQ(ended.to, FlightMode::kRecovery);
+  EXPECT_EQ(ended.cause, ModeCause::kContactEnded);
+  // In the target set (3 deg, 15 deg/s) for the 50 ms dwell: NORMAL on the cycle 50 ms after
+  // the first one inside.
+  for (int i = 0; i < 50; ++i) {
+    EXPECT_EQ(r.step(false, false, false, rolled(2, 10)).cause, ModeCause::kNone) << i;
+  }
+  const ModeTransition done = r.step(false, false, false, rolled(2, 10));
+  EXPECT_EQ(done.to, FlightMode::kNormal);
+  EXPECT_EQ(done.cause, ModeCause::kTargetReached);
+  EXPECT_FALSE(r.modes.accelerometerUntrusted());
+}
+
+TEST(FlightModes, LeavingTheTargetSetRestartsTheDwell) {
+  Rig r;
+  r.step(true, true, false, level());
+  r.step(false, false, false, level());
+  ASSERT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  for (int i = 0; i < 40; ++i) {
+    r.step(false, false, false, rolled(1, 5));
+  }
+  r.step(false, false, false, rolled(1, 20));  // 20 deg/s: out of the set
+  for (int i = 0; i < 50; ++i) {
+    r.step(false, false, false, rolled(1, 5));
+  }
+  EXPECT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  r.step(false, false, false, rolled(1, 5));
+  EXPECT_EQ(r.modes.mode(), FlightMode::kNormal);
+}
+
+TEST(FlightModes, AStrongCollisionIdlesUntilTheGuardHoldsAndContactEnded) {
+  Rig r;
+  r.step(true, true, true, level());
+  const ModeTransition idle = r.step(false, false, true, rolled(60, 300));
+  EXPECT_EQ(idle.to, FlightMode::kIdling);
+  // The guard alone is not enough while contact goes on, nor contact's end without the guard.
+  r.guard.value_ = -0.5;
+  EXPECT_EQ(r.step(false, true, true, rolled(90, 200)).cause, ModeCause::kNone);
+  r.guard.value_ = 0.5;
+  EXPECT_EQ(r.step(false, false, true, rolled(100, 200)).cause, ModeCause::kNone);
+  EXPECT_DOUBLE_EQ(r.modes.guardValue(), 0.5);
+  r.guard.value_ = -0.25;
+  const ModeTransition go = r.step(false, false, true, rolled(110, -180));
+  EXPECT_EQ(go.from, FlightMode::kIdling);
+  EXPECT_EQ(go.to, FlightMode::kRecovery);
+  EXPECT_EQ(go.cause, ModeCause::kGuardHolds);
+  EXPECT_DOUBLE_EQ(go.guard_value, -0.25);
+}
+
+TEST(FlightModes, IdlingTimesOutIntoRecovery) {
+  Rig r;
+  r.step(true, true, true, level());
+  r.step(false, false, true, level());
+  ASSERT_EQ(r.modes.mode(), FlightMode::kIdling);
+  int cycles = 0;
+  ModeTransition t;
+  while (r.modes.mode() == FlightMode::kIdling && cycles < 1000) {
+    t = r.step(false, false, true, rolled(150, 300));
+    ++cycles;
+  }
+  EXPECT_EQ(t.cause, ModeCause::kIdlingTimeout);
+  EXPECT_EQ(cycles, 300);  // idling_timeout_s = 0.3 at 1 kHz
+}
+
+TEST(FlightModes, ContactThatGoesOnEndsCollisionAfterItsLimit) {
+  Rig r;
+  r.step(true, true, false, level());
+  int cycles = 0;
+  while (r.modes.mode() == FlightMode::kCollision && cycles < 1000) {
+    r.step(false, true, false, level());
+    ++cycles;
+  }
+  EXPECT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  EXPECT_EQ(cycles, 50);  // collision_max_s = 0.05
+}
+
+TEST(FlightModes, ASecondImpactDuringRecoveryIsACollisionAgain) {
+  Rig r;
+  r.step(true, true, false, level());
+  r.step(false, false, false, rolled(40, 100));
+  ASSERT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  const ModeTransition again = r.step(true, true, false, rolled(30, 100));
+  EXPECT_EQ(again.from, FlightMode::kRecovery);
+  EXPECT_EQ(again.to, FlightMode::kCollision);
+  EXPECT_EQ(again.cause, ModeCause::kCollisionDetected);
+}
+
+TEST(FlightModes, ResetReturnsToNormalWithAnEventOnlyIfElsewhere) {
+  Rig r;
+  EXPECT_EQ(r.modes.reset(5).cause, ModeCause::kNone);
+  r.step(true, true, false, level());
+  const ModeTransition back = r.modes.reset(r.t);
+  EXPECT_EQ(back.from, FlightMode::kCollision);
+  EXPECT_EQ(back.to, FlightMode::kNormal);
+  EXPECT_EQ(back.cause, ModeCause::kReset);
+}
+
+TEST(IdlingTargetBox, ThePapersBoxOnEitherAxis) {
+  const IdlingTargetBox box;
+  EXPECT_TRUE(box.inside(rolled(110, -180)));  // the centre: rolled, turning back
+  EXPECT_TRUE(box.inside(rolled(-110, 180)));  // mirrored
+  EXPECT_TRUE(box.inside(rolled(125, -100)));  // near the corner
+  EXPECT_FALSE(box.inside(rolled(110, 180)));  // turning away from level
+  EXPECT_FALSE(box.inside(rolled(60, -180)));  // not far enough round
+  GuardState pitched;
+  pitched.tilt_rad = {0.0, 100 * kDeg};
+  pitched.rate_rad_s = {0.0, -150 * kDeg};
+  EXPECT_TRUE(box.inside(pitched));
+  pitched.tilt_rad.x() = 40 * kDeg;  // the other axis far from level
+  EXPECT_FALSE(box.inside(pitched));
+  EXPECT_LT(box.value(rolled(110, -180)), box.value(rolled(125, -100)));
+}
+
+TEST(TiltCoordinates, RollPitchAndUpsideDownReadAsRotationVectors) {
+  const auto roll = [](double deg) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitX()));
+  };
+  const auto yaw = [](double deg) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitZ()));
+  };
+  const auto pitch = [](double deg) {
+    return Eigen::Quaterniond(Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitY()));
+  };
+  const Eigen::Vector3d w(0.1, -0.2, 0.3);
+  GuardState s = tiltCoordinates(roll(110), w);
+  EXPECT_NEAR(s.tilt_rad.x(), 110 * kDeg, 1e-9);
+  EXPECT_NEAR(s.tilt_rad.y(), 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(s.rate_rad_s.x(), 0.1);
+  EXPECT_DOUBLE_EQ(s.rate_rad_s.y(), -0.2);
+  s = tiltCoordinates(pitch(-130), w);  // beyond the +-90 deg of Euler pitch
+  EXPECT_NEAR(s.tilt_rad.y(), -130 * kDeg, 1e-9);
+  EXPECT_NEAR(s.tilt_rad.x(), 0.0, 1e-9);
+  s = tiltCoordinates(yaw(70) * roll(30), w);  // yaw does not enter
+  EXPECT_NEAR(s.tilt_rad.x(), 30 * kDeg, 1e-9);
+  EXPECT_NEAR(s.tilt_rad.y(), 0.0, 1e-9);
+  s = tiltCoordinates(roll(180), w);
+  EXPECT_NEAR(s.tilt_rad.norm(), 180 * kDeg, 1e-9);
+  s = tiltCoordinates(Eigen::Quaterniond::Identity(), w);
+  EXPECT_EQ(s.tilt_rad.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace qrecover::control
