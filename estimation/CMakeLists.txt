@@ -2,6 +2,7 @@
 # or allocation in step functions). The collision detector joins later.
 add_library(qrecover_estimation STATIC
   AttitudeEstimator.cpp
+  CollisionDetector.cpp
   GyroBiasCalibrator.cpp
   ImuMounting.cpp)
 qrecover_target_defaults(qrecover_estimation)
