@@ -126,4 +126,20 @@ Eigen::Vector3d AttitudeController::update(const Eigen::Quaterniond& q) {
   return rate;
 }
 
+Eigen::Quaterniond levelAttitudeOf(const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond n = q.normalized();
+  const Eigen::Vector3d z = n * Eigen::Vector3d::UnitZ();  // body z in world
+  // Shortest rotation taking z to world z: (1 + c, z x e_z) normalised.
+  const double c = z.z();
+  Eigen::Quaterniond tilt;
+  if (1.0 + c > kAntiparallelEps) {
+    const Eigen::Vector3d axis = z.cross(Eigen::Vector3d::UnitZ());
+    tilt = Eigen::Quaterniond(1.0 + c, axis.x(), axis.y(), axis.z()).normalized();
+  } else {
+    const Eigen::Vector3d x = n * Eigen::Vector3d::UnitX();  // horizontal when inverted
+    tilt = Eigen::Quaterniond(0.0, x.x(), x.y(), x.z()).normalized();
+  }
+  return (tilt * n).normalized();
+}
+
 }  // namespace qrecover::control

@@ -104,4 +104,8 @@ class AttitudeController {
   AttitudeErrorTerms terms_;
 };
 
+/// The level attitude that the shortest tilt reaches from q (same heading): a RECOVERY setpoint.
+/// Exactly upside down, the tilt is a half turn about body x.
+Eigen::Quaterniond levelAttitudeOf(const Eigen::Quaterniond& q);
+
 }  // namespace qrecover::control

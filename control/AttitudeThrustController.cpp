@@ -37,6 +37,11 @@ AttitudeThrustConfig defaultAttitudeThrustConfig() {
   // about 2 k = 16 rad/s (920 deg/s) instead of crawling at 220 deg/s; the collective rises for
   // torque room (at the idle floor there is none otherwise) and is cut while inverted.
   config.recovery.attitude_gain_1_s = Eigen::Vector3d(8.0, 8.0, 2.8);
+  // Level first, heading never: the recovery target set constrains tilt and roll/pitch rates
+  // only, and turning back to a heading after an impact spun the vehicle would add up to 180 deg
+  // of yaw (with little yaw authority near the idle floor). The yaw rate is only damped to zero;
+  // NORMAL restores the heading afterwards.
+  config.recovery.yaw_weight = 0.0;
   config.recovery.rate_limit_rad_s = Eigen::Vector3d(1000.0, 1000.0, 200.0) * kDegToRad;
   config.recovery.allow_collective_increase = true;
   config.recovery.cut_collective_when_inverted = true;

@@ -55,8 +55,9 @@ struct AttitudeThrustConfig {
   double sign_hysteresis = 0.1;  ///< AttitudeController::setSignHysteresis band [-], [0, 0.5]
 };
 
-/// qrecover's shipped configuration: NORMAL as PX4 (220 deg/s), RECOVERY with 1000 deg/s roll and
-/// pitch, collective raised for torque room, cut while the thrust axis points down.
+/// qrecover's shipped configuration: NORMAL as PX4 (220 deg/s, yaw weight 0.4), RECOVERY with
+/// k = 8/s and 1000 deg/s roll and pitch, yaw weight 0 (levels, damps the yaw rate, leaves the
+/// heading to NORMAL), collective raised for torque room, cut while the thrust axis points down.
 AttitudeThrustConfig defaultAttitudeThrustConfig();
 /// The baseline for comparison: PX4-like limits (220 deg/s roll/pitch, 200 deg/s yaw), no thrust
 /// shifting up, no collective cut, the same in both profiles.
