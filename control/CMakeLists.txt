@@ -1,9 +1,11 @@
 # control/: attitude and rate control, collective thrust, allocation and the motor model (issue
-# 5), pure (no I/O, clocks or allocation in step functions). The mode logic joins later.
+# 5), the hybrid mode automaton (FlightModes), pure (no I/O, clocks or allocation in step
+# functions).
 add_library(qrecover_control STATIC
   AttitudeController.cpp
   AttitudeThrustController.cpp
   CollectiveThrust.cpp
+  FlightModes.cpp
   MotorModel.cpp
   RateController.cpp
   ThrustAllocation.cpp)
