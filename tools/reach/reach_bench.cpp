@@ -1,0 +1,197 @@
+// qrecover-reach-bench: the solver on two ToolboxLS examples set up as ToolboxLS sets them up
+// (Problems.hpp), recorded in bench/results.json:
+//
+//   reach_double_integrator_ttr   [-1,1]^2, 101^2, |u| <= 1, disc r = 0.2, tube to t = 2
+//   reach_air3d                   51 x 40 x 50, cylinder r = 5, speeds 5, turn rates 1, t = 2.8
+//
+// both WENO5 + TVD RK3, CFL 0.75, global Lax-Friedrichs, single precision, as many threads as
+// CPUs (2 on the reference machine). Figures per problem: wall time of the solve (median of
+// the runs), time steps, node updates per second (nodes x steps / time) and the speed-up over
+// ToolboxLS in GNU Octave 7.3 on this machine type (11.3 s and 196 s, issue 6).
+//
+//   qrecover-reach-bench [--file F] [--no-record] [--runs N] [--threads N]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/ResultsFile.hpp"
+#include "tools/reach/Problems.hpp"
+#include "tools/reach/Solver.hpp"
+
+namespace {
+
+using namespace qrecover::reach;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string file = qrecover::bench::defaultResultsPath().string();
+  bool record = true;
+  int runs = 5;
+  std::size_t threads = std::max(1U, std::thread::hardware_concurrency());
+};
+
+// Figures from a debug or sanitizer build would mislead whoever reads the results file, so
+// such a build prints them but does not record them.
+const char* unrepresentativeBuild() {
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  return "a sanitizer build";
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+  return "a sanitizer build";
+#endif
+#endif
+#ifndef __OPTIMIZE__
+  return "an unoptimised build (configure with -DCMAKE_BUILD_TYPE=Release)";
+#else
+  return nullptr;
+#endif
+}
+
+double cpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto toSeconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
+  };
+  return toSeconds(usage.ru_utime) + toSeconds(usage.ru_stime);
+}
+
+struct Figures {
+  std::string benchmark;
+  double seconds = 0.0;
+  double cpuSeconds = 0.0;
+  std::size_t steps = 0;
+  double nodeUpdatesPerSecond = 0.0;
+  double reference = 0.0;
+};
+
+template <class Make>
+Figures measure(const char* benchmark, double reference, const Options& options, Make make) {
+  std::vector<double> times;
+  std::vector<double> cpu;
+  Figures f;
+  f.benchmark = benchmark;
+  f.reference = reference;
+  for (int run = 0; run <= options.runs; ++run) {
+    ProblemSetup<float> setup = make();
+    setup.options.threads = options.threads;
+    const double cpuStart = cpuSeconds();
+    const auto start = Clock::now();
+    const Solution<float> solution = solve(setup.problem, setup.options);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    const double used = cpuSeconds() - cpuStart;
+    f.steps = solution.steps;
+    if (run == 0) {
+      std::printf(
+          "%s: %zu nodes, memory estimate %.2f MiB, warm-up %.3f s\n", benchmark,
+          setup.grid->totalNodes(),
+          static_cast<double>(memoryEstimateBytes<float>(*setup.grid, setup.options, false)) /
+              (1024.0 * 1024.0),
+          seconds);
+      continue;  // warm-up: page faults, CPU frequency
+    }
+    times.push_back(seconds);
+    cpu.push_back(used);
+    f.nodeUpdatesPerSecond = static_cast<double>(setup.grid->totalNodes() * solution.steps);
+  }
+  std::sort(times.begin(), times.end());
+  std::sort(cpu.begin(), cpu.end());
+  f.seconds = times[times.size() / 2];
+  f.cpuSeconds = cpu[cpu.size() / 2];
+  f.nodeUpdatesPerSecond /= f.seconds;
+  std::printf(
+      "%s: %zu steps, median %.4f s (min %.4f, CPU %.3f s), %.3g node updates/s, "
+      "%.0fx faster than ToolboxLS (%.1f s)\n",
+      benchmark, f.steps, f.seconds, times.front(), f.cpuSeconds, f.nodeUpdatesPerSecond,
+      reference / f.seconds, reference);
+  return f;
+}
+
+[[noreturn]] void usage(const char* error) {
+  std::fprintf(stderr,
+               "qrecover-reach-bench: %s\n"
+               "usage: qrecover-reach-bench [--file F] [--no-record] [--runs N] [--threads N]\n",
+               error);
+  std::exit(2);
+}
+
+Options parse(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool hasValue = i + 1 < argc;
+    if (arg == "--no-record") {
+      options.record = false;
+    } else if (arg == "--file" && hasValue) {
+      options.file = argv[++i];
+    } else if ((arg == "--runs" || arg == "--threads") && hasValue) {
+      char* end = nullptr;
+      const long value = std::strtol(argv[++i], &end, 10);
+      if (*end != '\0' || value < 1 || value > 256) {
+        usage("a count must be 1..256");
+      }
+      if (arg == "--runs") {
+        options.runs = static_cast<int>(value);
+      } else {
+        options.threads = static_cast<std::size_t>(value);
+      }
+    } else {
+      usage(("unexpected argument " + arg).c_str());
+    }
+  }
+  return options;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  const Options options = parse(argc, argv);
+  std::printf("%zu thread(s), float, WENO5 + TVD RK3, CFL 0.75, global Lax-Friedrichs\n",
+              options.threads);
+  std::vector<Figures> figures;
+  try {
+    figures.push_back(measure("reach_double_integrator_ttr", 11.3, options,
+                              [] { return doubleIntegratorTtr<float>(); }));
+    figures.push_back(measure("reach_air3d", 196.0, options, [] { return air3d<float>(); }));
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "qrecover-reach-bench: %s\n", error.what());
+    return EXIT_FAILURE;
+  }
+  if (!options.record) {
+    return EXIT_SUCCESS;
+  }
+  if (const char* why = unrepresentativeBuild()) {
+    std::fprintf(stderr, "not recorded: this is %s\n", why);
+    return EXIT_SUCCESS;
+  }
+  try {
+    auto results = qrecover::bench::ResultsFile::open(options.file);
+    for (const Figures& f : figures) {
+      // Rounded: more digits than the run-to-run spread would be noise in diffs.
+      results.record(f.benchmark, "solve_time", "s", std::round(f.seconds * 1e4) / 1e4);
+      results.record(f.benchmark, "time_steps", "steps", static_cast<double>(f.steps));
+      results.record(f.benchmark, "node_updates_per_s", "nodes/s",
+                     std::round(f.nodeUpdatesPerSecond / 1e4) * 1e4);
+      results.record(f.benchmark, "speedup_vs_toolboxls_octave", "x",
+                     std::round(f.reference / f.seconds * 10.0) / 10.0);
+      results.record(f.benchmark, "threads", "threads", static_cast<double>(options.threads));
+    }
+    results.save();
+    std::printf("recorded in %s (revision %s)\n", results.path().c_str(),
+                results.context().gitRevision.c_str());
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "qrecover-reach-bench: %s\n", error.what());
+    return EXIT_FAILURE;
+  }
+  return EXIT_SUCCESS;
+}
