@@ -5,6 +5,7 @@ qrecover_add_gtest(reach_test
     AnalyticSetsTest.cpp
     ConvergenceTest.cpp
     DeterminismTest.cpp
+    DimensionsTest.cpp
     GridTest.cpp
     GuardTableTest.cpp
     KernelTest.cpp

@@ -3,9 +3,9 @@
 namespace qrecover::reach {
 namespace {
 
-// About 20-50 microseconds of polling before a thread sleeps: longer than the gap between two
+// A few microseconds of polling before a thread sleeps: longer than the gap between two
 // stages of a small grid, short next to a time slice.
-constexpr int kSpins = 20000;
+constexpr int kSpins = 2000;
 
 void relax() {
 #if defined(__x86_64__) || defined(__i386__)

@@ -11,6 +11,7 @@
 //
 //   qrecover-reach-bench [--file F] [--no-record] [--runs N] [--threads N]
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -65,6 +66,43 @@ double cpuSeconds() {
   return toSeconds(usage.ru_utime) + toSeconds(usage.ru_stime);
 }
 
+// Other work on the machine steals the two CPUs, which shows in the figures. CPU time the whole
+// machine used during a measurement minus what this process used is what others took.
+class OtherWorkMeter {
+ public:
+  OtherWorkMeter() : machineStart_(machineBusySeconds()), selfStart_(cpuSeconds()) {}
+
+  /// CPU-seconds others used since construction (negative if unknown).
+  [[nodiscard]] double others() const {
+    if (machineStart_ < 0.0) {
+      return -1.0;
+    }
+    return (machineBusySeconds() - machineStart_) - (cpuSeconds() - selfStart_);
+  }
+
+ private:
+  // Non-idle time of all CPUs from the first line of /proc/stat; -1 if unknown.
+  static double machineBusySeconds() {
+    unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
+                       steal = 0;
+    FILE* file = std::fopen("/proc/stat", "r");
+    if (file == nullptr) {
+      return -1.0;
+    }
+    const int fields = std::fscanf(file, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &user,
+                                   &nice, &system, &idle, &iowait, &irq, &softirq, &steal);
+    std::fclose(file);
+    if (fields != 8) {
+      return -1.0;
+    }
+    const auto ticks = static_cast<double>(user + nice + system + irq + softirq + steal);
+    return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+
+  double machineStart_;
+  double selfStart_;
+};
+
 struct Figures {
   std::string benchmark;
   double seconds = 0.0;
@@ -85,10 +123,18 @@ Figures measure(const char* benchmark, double reference, const Options& options,
     ProblemSetup<float> setup = make();
     setup.options.threads = options.threads;
     const double cpuStart = cpuSeconds();
+    const OtherWorkMeter otherWork;
     const auto start = Clock::now();
     const Solution<float> solution = solve(setup.problem, setup.options);
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const double used = cpuSeconds() - cpuStart;
+    const double others = otherWork.others();
+    if (others > 0.05 * seconds) {
+      std::fprintf(stderr,
+                   "warning: %s run %d: other processes used %.2f CPU-s during this %.2f s "
+                   "solve; the figures are low and noisy\n",
+                   benchmark, run, others, seconds);
+    }
     f.steps = solution.steps;
     if (run == 0) {
       std::printf(
