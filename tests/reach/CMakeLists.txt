@@ -6,6 +6,7 @@ qrecover_add_gtest(reach_test
     ConvergenceTest.cpp
     DeterminismTest.cpp
     DimensionsTest.cpp
+    DynamicsTest.cpp
     GridTest.cpp
     GuardTableTest.cpp
     KernelTest.cpp
