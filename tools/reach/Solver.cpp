@@ -203,8 +203,11 @@ void Engine<Real>::derivativesAlongRow(const Real* u, std::size_t base, Scratch<
   std::copy(u + base, u + base + n, line + kGhost);
   for (std::size_t k = 1; k <= kGhost; ++k) {
     if (grid_.periodic(rowDim_)) {
-      line[kGhost - k] = line[kGhost + wrapIndex(0, -static_cast<std::ptrdiff_t>(k), n)];
-      line[kGhost + n - 1 + k] = line[kGhost + wrapIndex(n - 1, static_cast<std::ptrdiff_t>(k), n)];
+      // A periodic dimension has at least 3 nodes, so k <= 3 wraps at most once.
+      line[kGhost - k] =
+          line[kGhost + (k <= n ? n - k : wrapIndex(0, -static_cast<std::ptrdiff_t>(k), n))];
+      line[kGhost + n - 1 + k] =
+          line[kGhost + (k <= n ? k - 1 : wrapIndex(n - 1, static_cast<std::ptrdiff_t>(k), n))];
     } else {
       extrapolateAwayFromZero(line + kGhost, line + kGhost + 1, k, 1, line + kGhost - k);
       extrapolateAwayFromZero(line + kGhost + n - 1, line + kGhost + n - 2, k, 1,
