@@ -96,6 +96,36 @@ struct Estimator {
   bool operator==(const Estimator&) const = default;
 };
 
+// The controllers of normal flight.
+struct Control {
+  std::array<double, 3> attitude_gain;     // [1/s] roll, pitch, yaw
+  std::array<double, 3> rate_gain;         // [1/s]
+  std::array<double, 3> rate_limit_deg_s;  // [deg/s]
+  double yaw_weight;                       // [0, 1]
+
+  bool operator==(const Control&) const = default;
+};
+
+// The collision-recovery strategy.
+struct Recovery {
+  bool enabled;                  // false: the baseline, normal flight only
+  double collision_threshold_g;  // [g]
+  double strong_delta_v_m_s;     // [m/s]
+  double detector_hold_s;        // [s]
+  double collision_max_s;        // [s]
+  double idling_timeout_s;       // [s]
+  double idling_throttle;        // fraction of full scale
+  double target_tilt_deg;        // [deg]
+  double target_rate_deg_s;      // [deg/s]
+  double target_dwell_s;         // [s]
+  double max_descent_m_s;        // [m/s]
+  double descent_gain;           // [1/s]
+  double attitude_gain;          // [1/s] roll and pitch
+  double rate_limit_deg_s;       // [deg/s] roll and pitch
+
+  bool operator==(const Recovery&) const = default;
+};
+
 // The local control socket.
 struct Command {
   std::string socket_path;
@@ -112,6 +142,8 @@ struct Config {
   Loop loop;
   Imu imu;
   Estimator estimator;
+  Control control;
+  Recovery recovery;
   Command command;
 
   bool operator==(const Config&) const = default;
