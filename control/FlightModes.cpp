@@ -98,9 +98,10 @@ ModeTransition FlightModes::enter(FlightMode to, ModeCause cause, std::int64_t n
   return transition;
 }
 
-bool FlightModes::inTargetSet(const GuardState& state) const noexcept {
-  return state.tilt_rad.cwiseAbs().maxCoeff() <= config_.target_tilt_rad &&
-         state.rate_rad_s.cwiseAbs().maxCoeff() <= config_.target_rate_rad_s;
+bool FlightModes::inTargetSet(const FlightModeInputs& in) const noexcept {
+  return in.state.tilt_rad.cwiseAbs().maxCoeff() <= config_.target_tilt_rad &&
+         in.state.rate_rad_s.cwiseAbs().maxCoeff() <= config_.target_rate_rad_s &&
+         in.descent_m_s <= config_.max_descent_m_s;
 }
 
 ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
@@ -136,7 +137,7 @@ ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
       if (in.collision_detected) {
         return enter(FlightMode::kCollision, ModeCause::kCollisionDetected, now);
       }
-      if (inTargetSet(in.state)) {
+      if (inTargetSet(in)) {
         if (in_target_since_ns_ < 0) {
           in_target_since_ns_ = now;
         }

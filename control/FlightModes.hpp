@@ -9,7 +9,7 @@
 //   COLLISION --contact ended (or collision_max_s), strong collision-----------> IDLING
 //   IDLING ----contact ended and the reachability guard holds------------------> RECOVERY
 //   IDLING ----idling_timeout_s------------------------------------------------> RECOVERY
-//   RECOVERY --inside the recovery target set for target_dwell_s---------------> NORMAL
+//   RECOVERY --inside the recovery target set for target_dwell_s, descent stopped--> NORMAL
 //   RECOVERY --collision detected (a second impact)---------------------------> COLLISION
 //
 // Entry actions (what the loop's controller does in each mode):
@@ -28,25 +28,9 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
+#include "control/FlightModeTypes.hpp"
+
 namespace qrecover::control {
-
-enum class FlightMode : std::uint8_t { kNormal, kCollision, kIdling, kRecovery };
-inline constexpr std::size_t kFlightModeCount = 4;
-
-/// Why a mode changed.
-enum class ModeCause : std::uint8_t {
-  kNone,
-  kCollisionDetected,  ///< the detector fired (NORMAL or RECOVERY -> COLLISION)
-  kContactEnded,       ///< COLLISION left once the impact's residual fell back
-  kCollisionTimeout,   ///< COLLISION left after collision_max_s although contact went on
-  kGuardHolds,         ///< IDLING -> RECOVERY: contact over and inside the capture set
-  kIdlingTimeout,      ///< IDLING -> RECOVERY after idling_timeout_s
-  kTargetReached,      ///< RECOVERY -> NORMAL: in the target set for the dwell
-  kReset,              ///< back to NORMAL because the vehicle was (re)armed
-};
-
-const char* toString(FlightMode mode) noexcept;
-const char* toString(ModeCause cause) noexcept;
 
 /// The state the guards see, in per-axis tilt coordinates (see tiltCoordinates()).
 struct GuardState {
@@ -104,13 +88,17 @@ struct FlightModesConfig {
   /// wall) must not keep the controller off for good.
   double collision_max_s = 0.05;
   /// Longest IDLING [s], range [0, 2]: if the guard never holds, recover anyway.
-  double idling_timeout_s = 0.3;
+  double idling_timeout_s = 0.15;
   /// The recovery target set (paper §3.3): tilt within this on each axis [rad] ...
   double target_tilt_rad = 3.0 * 3.14159265358979323846 / 180.0;
   /// ... and rates within this on each axis [rad/s] ...
   double target_rate_rad_s = 15.0 * 3.14159265358979323846 / 180.0;
   /// ... for this long [s], range [0, 1].
   double target_dwell_s = 0.05;
+  /// ... and falling slower than this [m/s], range (0, 10]: the paper's target set is the
+  /// attitude's; a vehicle that is level but still falls at the speed the tumble gave it has not
+  /// recovered (normal flight would carry it into the ground).
+  double max_descent_m_s = 0.5;
 };
 
 /// What the automaton sees each cycle.
@@ -120,6 +108,7 @@ struct FlightModeInputs {
   bool contact_active = false;      ///< the detector's residual still above its threshold
   bool strong_collision = false;    ///< the strength estimate says IDLING
   GuardState state{};               ///< attitude and rates in tilt coordinates
+  double descent_m_s = 0.0;         ///< vertical speed since the collision, down positive [m/s]
 };
 
 struct ModeTransition {
@@ -155,7 +144,7 @@ class FlightModes {
 
  private:
   ModeTransition enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept;
-  [[nodiscard]] bool inTargetSet(const GuardState& state) const noexcept;
+  [[nodiscard]] bool inTargetSet(const FlightModeInputs& in) const noexcept;
 
   FlightModesConfig config_;
   const ReachabilityGuard& guard_;

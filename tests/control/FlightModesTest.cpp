@@ -84,6 +84,25 @@ TEST(FlightModes, LeavingTheTargetSetRestartsTheDwell) {
   EXPECT_EQ(r.modes.mode(), FlightMode::kNormal);
 }
 
+TEST(FlightModes, RecoveryEndsOnlyOnceTheDescentIsStopped) {
+  Rig r;
+  r.step(true, true, false, level());
+  r.step(false, false, false, level());
+  ASSERT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  const auto falling = [&](double descent_m_s) {
+    r.t += kMs;
+    return r.modes.step({.now_ns = r.t, .state = rolled(1, 5), .descent_m_s = descent_m_s});
+  };
+  for (int i = 0; i < 200; ++i) {
+    falling(2.0);  // level and still, but falling at 2 m/s
+  }
+  EXPECT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  for (int i = 0; i < 50; ++i) {
+    falling(0.4);
+  }
+  EXPECT_EQ(falling(0.4).to, FlightMode::kNormal);
+}
+
 TEST(FlightModes, AStrongCollisionIdlesUntilTheGuardHoldsAndContactEnded) {
   Rig r;
   r.step(true, true, true, level());
@@ -115,7 +134,7 @@ TEST(FlightModes, IdlingTimesOutIntoRecovery) {
     ++cycles;
   }
   EXPECT_EQ(t.cause, ModeCause::kIdlingTimeout);
-  EXPECT_EQ(cycles, 300);  // idling_timeout_s = 0.3 at 1 kHz
+  EXPECT_EQ(cycles, 150);  // idling_timeout_s = 0.15 at 1 kHz
 }
 
 TEST(FlightModes, ContactThatGoesOnEndsCollisionAfterItsLimit) {
