@@ -196,7 +196,17 @@ TEST(CollisionDetectorScenario, WallHitAt0p5IsDetectedOnceAndWeak) {
   print("wall_0p5", r);
   const std::vector<Detection> hits = expectWallHitsDetected(r, 5'000'000);
   ASSERT_EQ(hits.size(), 1U);
-  ASSERT_EQ(r.detections.size(), 1U) << "an event without a wall contact";
+  // The first event is the wall hit; any later one must be a contact of its own: with no
+  // controller the roll the hit starts carries the vehicle over and into the ground.
+  ASSERT_GE(r.detections.size(), 1U);
+  for (std::size_t i = 1; i < r.detections.size(); ++i) {
+    const std::int64_t onset = r.detections[i].onset_ns;
+    const bool has_contact =
+        std::any_of(r.episodes.begin(), r.episodes.end(), [&](const Episode& c) {
+          return onset >= c.start_ns - kPlantStepNs && onset <= c.end_ns + 5'000'000;
+        });
+    EXPECT_TRUE(has_contact) << "event at " << onset << " ns without a contact";
+  }
   const CollisionEvent& e = hits.front().final;
   EXPECT_FALSE(e.strong);
   EXPECT_GT(e.peak_m_s2, 5.0 * kG);
