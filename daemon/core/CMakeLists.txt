@@ -11,4 +11,5 @@ add_library(qrecover_loop_core STATIC
 qrecover_target_defaults(qrecover_loop_core)
 # qrecover_config only for loopCoreConfigFrom; step() touches none of it.
 target_link_libraries(qrecover_loop_core PUBLIC
-  qrecover_esc_link qrecover_spi qrecover_estimation qrecover_config Eigen3::Eigen)
+  qrecover_esc_link qrecover_spi qrecover_estimation qrecover_control qrecover_config
+  Eigen3::Eigen)

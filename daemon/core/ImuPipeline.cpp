@@ -42,6 +42,12 @@ ImuPipelineConfig imuPipelineConfigFrom(const config::Config& config) noexcept {
       config.estimator.accel_max_rate_deg_s * 3.14159265358979323846 / 180.0;
   pipeline.estimator.boost_kp = config.estimator.boost_kp;
   pipeline.estimator.boost_duration_s = config.estimator.boost_duration_s;
+  pipeline.detector.threshold_m_s2 =
+      config.recovery.collision_threshold_g * estimation::kGravity_m_s2;
+  pipeline.detector.hold_s = config.recovery.detector_hold_s;
+  pipeline.detector.strong_delta_v_m_s = config.recovery.strong_delta_v_m_s;
+  pipeline.detector.mass_kg = config.airframe.mass_kg;
+  pipeline.detector.imu_position_m = vectorOf(config.imu.lever_arm_m);
   return pipeline;
 }
 
@@ -49,9 +55,11 @@ ImuPipeline::ImuPipeline(spi::SpiBus& bus, const ImuPipelineConfig& config) noex
     : driver_(bus, config.driver),
       mounting_(config.mounting),
       calibrator_(config.calibration),
-      estimator_(config.estimator) {}
+      estimator_(config.estimator),
+      detector_(config.detector) {}
 
 void ImuPipeline::update(std::int64_t now_ns, OutputSink& sink) noexcept {
+  collision_detected_ = false;
   const std::size_t count = driver_.poll(now_ns, samples_);
   for (std::size_t i = 0; i < count; ++i) {
     take(samples_[i]);
@@ -77,8 +85,10 @@ void ImuPipeline::take(const spi::Icm42688Sample& raw) noexcept {
       mounting_.toBodySample(raw.time_ns, vectorOf(raw.accel_m_s2), vectorOf(raw.gyro_rad_s),
                              raw.accel_clipped, raw.gyro_clipped);
   if (calibrated_) {
-    // The collision detector (recovery issue) will flag impacts here.
-    estimator_.update(sample, /*collision_flagged=*/false);
+    const estimation::AttitudeEstimate& estimate =
+        estimator_.update(sample, accelerometer_untrusted_ || detector_.active());
+    collision_detected_ =
+        detector_.update(sample, estimate, expected_thrust_n_).detected || collision_detected_;
     return;
   }
   calibrator_.addSample(sample);
@@ -152,6 +162,15 @@ void ImuPipeline::refreshView(std::size_t samples) noexcept {
   view_.rate_rad_s = estimate.rate_rad_s;
   view_.accel_world_m_s2 = estimate.accel_world_m_s2;
   view_.gyro_bias_rad_s = estimate.gyro_bias_rad_s;
+  const estimation::CollisionState& collision = detector_.state();
+  view_.collision_detected = collision_detected_;
+  view_.collision_active = collision.active;
+  view_.collision_in_contact = collision.in_contact;
+  view_.collision_strong = collision.event.strong;
+  view_.horizontal_residual_m_s2 = collision.horizontal_residual_m_s2;
+  view_.collision_peak_m_s2 = collision.event.peak_m_s2;
+  view_.collision_delta_v_m_s = collision.event.delta_v_m_s;
+  view_.collisions = collision.events;
 }
 
 }  // namespace qrecover::daemon

@@ -8,6 +8,10 @@
 // over its own dt, so the beat costs nothing but a cycle of latency now and then. (The other way,
 // pacing the loop from data-ready, would tie the CAN schedule to the IMU's clock error.)
 //
+// Once calibrated, each sample goes first to the estimator (its accelerometer ignored while the
+// detector's event is open or the caller says the vehicle is not in steady flight), then to the
+// collision detector with the new estimate and the thrust the motors make.
+//
 // Status: kStarting while the driver brings the sensor up; kCalibrating while samples arrive and
 // the gyro bias window runs (restarted by any motion); kReady once the bias and the level attitude
 // seed the estimator; kLost when a ready or calibrating sensor stops delivering (the driver resets
@@ -23,6 +27,7 @@
 
 #include "daemon/core/ImuSource.hpp"
 #include "estimation/AttitudeEstimator.hpp"
+#include "estimation/CollisionDetector.hpp"
 #include "estimation/GyroBiasCalibrator.hpp"
 #include "estimation/ImuMounting.hpp"
 #include "spi/SpiBus.hpp"
@@ -39,6 +44,7 @@ struct ImuPipelineConfig {
   estimation::ImuMountingConfig mounting{};
   estimation::GyroBiasCalibratorConfig calibration{};
   estimation::AttitudeEstimatorConfig estimator{};
+  estimation::CollisionDetectorConfig detector{};
 };
 
 /// The pipeline's settings from a validated configuration (loop rate, [imu], [estimator]).
@@ -50,6 +56,10 @@ class ImuPipeline final : public ImuSource {
   ImuPipeline(spi::SpiBus& bus, const ImuPipelineConfig& config) noexcept;
 
   void update(std::int64_t now_ns, OutputSink& sink) noexcept override;
+  void setFlightContext(double expected_thrust_n, bool accelerometer_untrusted) noexcept override {
+    expected_thrust_n_ = expected_thrust_n;
+    accelerometer_untrusted_ = accelerometer_untrusted;
+  }
   [[nodiscard]] const ImuView& view() const noexcept override { return view_; }
 
   [[nodiscard]] const spi::Icm42688Driver& driver() const noexcept { return driver_; }
@@ -59,6 +69,7 @@ class ImuPipeline final : public ImuSource {
   [[nodiscard]] const estimation::GyroBiasCalibrator& calibrator() const noexcept {
     return calibrator_;
   }
+  [[nodiscard]] const estimation::CollisionDetector& detector() const noexcept { return detector_; }
 
  private:
   /// The driver's counters, one slot per Reason of an IMU fault.
@@ -75,6 +86,10 @@ class ImuPipeline final : public ImuSource {
   estimation::ImuMounting mounting_;
   estimation::GyroBiasCalibrator calibrator_;
   estimation::AttitudeEstimator estimator_;
+  estimation::CollisionDetector detector_;
+  double expected_thrust_n_ = 0.0;
+  bool accelerometer_untrusted_ = false;
+  bool collision_detected_ = false;  // an onset among this cycle's samples
   std::array<spi::Icm42688Sample, spi::Icm42688Driver::kMaxSamplesPerPoll> samples_{};
   bool calibrated_ = false;
   ImuView view_{};

@@ -27,6 +27,16 @@ struct ImuView {
   Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();        ///< bias-corrected, body
   Eigen::Vector3d accel_world_m_s2 = Eigen::Vector3d::Zero();  ///< eq. 11, NED
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+
+  // The collision detector (paper eq. 11-12 on the thrust-free residual), run on every sample.
+  bool collision_detected = false;        ///< a new impact began in this cycle's samples
+  bool collision_active = false;          ///< an impact's event is open (until the hold re-arms)
+  bool collision_in_contact = false;      ///< the residual is still above the integration threshold
+  bool collision_strong = false;          ///< the open (or last) event's strength says IDLING
+  double horizontal_residual_m_s2 = 0.0;  ///< |[r_x, r_y]| in world, the newest sample
+  double collision_peak_m_s2 = 0.0;       ///< the open (or last) event's peak
+  double collision_delta_v_m_s = 0.0;     ///< the open (or last) event's velocity change
+  std::uint64_t collisions = 0;           ///< events since start
 };
 
 class ImuSource {
@@ -35,6 +45,11 @@ class ImuSource {
   /// One cycle at now_ns: read, estimate, and publish the IMU's events (status changes, faults)
   /// to `sink`. Must not block, allocate or make a system call beyond its SPI transfers.
   virtual void update(std::int64_t now_ns, OutputSink& sink) noexcept = 0;
+  /// What the controller side knows for this cycle's samples: the thrust the motors make [N]
+  /// (what the detector subtracts) and whether the accelerometer reads anything but gravity (from
+  /// a collision until the vehicle is level again). Called before update().
+  virtual void setFlightContext(double expected_thrust_n,
+                                bool accelerometer_untrusted) noexcept = 0;
   [[nodiscard]] virtual const ImuView& view() const noexcept = 0;
 
  protected:

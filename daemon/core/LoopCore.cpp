@@ -46,6 +46,53 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
                            ? config.airframe.mass_kg * kStandardGravityM_s2 / max_total_thrust_n
                            : 0.0;
   core.hover_collective_thrust = static_cast<float>(std::clamp(hover, 0.0, 1.0));
+  core.period_ns = periodNsOf(config.loop.rate_hz);
+  core.hover_thrust_n = config.airframe.mass_kg * kStandardGravityM_s2;
+
+  // The controllers: the shipped profiles with the airframe and the gains of the config; the
+  // baseline (recovery off) flies PX4-like limits in both profiles.
+  control::AttitudeThrustConfig c = config.recovery.enabled
+                                        ? control::defaultAttitudeThrustConfig()
+                                        : control::baselineAttitudeThrustConfig();
+  c.airframe.mass_kg = config.airframe.mass_kg;
+  c.airframe.inertia_kg_m2 = {config.airframe.inertia_kg_m2[0], config.airframe.inertia_kg_m2[1],
+                              config.airframe.inertia_kg_m2[2]};
+  c.airframe.arm_length_m = config.airframe.arm_length_m;
+  c.airframe.max_thrust_per_motor_n = config.airframe.max_thrust_per_motor_n;
+  c.airframe.yaw_torque_per_thrust_m = config.airframe.yaw_torque_per_thrust_m;
+  c.airframe.idle_raw = core.idle_command;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  const auto& n = config.control;
+  for (control::ControlProfileParams* profile : {&c.normal, &c.recovery}) {
+    profile->rate_gain_1_s = {n.rate_gain[0], n.rate_gain[1], n.rate_gain[2]};
+  }
+  c.normal.attitude_gain_1_s = {n.attitude_gain[0], n.attitude_gain[1], n.attitude_gain[2]};
+  c.normal.rate_limit_rad_s = {n.rate_limit_deg_s[0] * kDegToRad, n.rate_limit_deg_s[1] * kDegToRad,
+                               n.rate_limit_deg_s[2] * kDegToRad};
+  c.normal.yaw_weight = n.yaw_weight;
+  if (config.recovery.enabled) {
+    const auto& r = config.recovery;
+    c.recovery.attitude_gain_1_s.x() = r.attitude_gain;
+    c.recovery.attitude_gain_1_s.y() = r.attitude_gain;
+    c.recovery.rate_limit_rad_s.x() = r.rate_limit_deg_s * kDegToRad;
+    c.recovery.rate_limit_rad_s.y() = r.rate_limit_deg_s * kDegToRad;
+  } else {
+    c.recovery = c.normal;
+  }
+  core.controller = c;
+  core.recovery_enabled = config.recovery.enabled;
+  core.modes.collision_max_s = config.recovery.collision_max_s;
+  core.modes.idling_timeout_s = config.recovery.idling_timeout_s;
+  core.modes.target_tilt_rad = config.recovery.target_tilt_deg * kDegToRad;
+  core.modes.target_rate_rad_s = config.recovery.target_rate_deg_s * kDegToRad;
+  core.modes.target_dwell_s = config.recovery.target_dwell_s;
+  core.modes.max_descent_m_s = config.recovery.max_descent_m_s;
+  core.descent_gain_1_s = config.recovery.descent_gain;
+  core.idling_command = static_cast<std::int16_t>(
+      std::lround(config.recovery.idling_throttle * double{dronecan::RawCommand::kCommandMax}));
+  core.motors.max_thrust_n = config.airframe.max_thrust_per_motor_n;
+  core.motors.tau_up_s = config.airframe.motor_time_constant_up_s;
+  core.motors.tau_down_s = config.airframe.motor_time_constant_down_s;
   return core;
 }
 
@@ -61,7 +108,10 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& 
       setpoint_stream_(config.setpoint_timeout_ns, levelHover(config.hover_collective_thrust)),
       arming_schedule_(config.arming_status_period_ns, clock.nowNs()),
       node_status_schedule_(config.node_status_period_ns, clock.nowNs()),
-      start_ns_(clock.nowNs()) {}
+      start_ns_(clock.nowNs()),
+      controller_(config.controller),
+      modes_(config.modes, guard_),
+      expected_thrust_(config.motors) {}
 
 void LoopCore::step() noexcept {
   const std::int64_t now_ns = clock_.nowNs();
@@ -71,7 +121,8 @@ void LoopCore::step() noexcept {
   esc_.poll(now_ns);
   observeEscs(now_ns);
   runVehicle(now_ns);
-  computeMotorCommands();
+  runFlightModes(now_ns);
+  computeMotorCommands(now_ns);
   sendRawCommand();
   sendBroadcasts(now_ns);
   publishCycle(now_ns);
@@ -105,6 +156,7 @@ void LoopCore::reportShell(std::int64_t now_ns) noexcept {
 }
 
 void LoopCore::readImu(std::int64_t now_ns) noexcept {
+  imu_.setFlightContext(expected_thrust_.totalN(), modes_.accelerometerUntrusted());
   imu_.update(now_ns, sink_);
   const ImuStatus status = imu_.view().status;
   imu_lost_ = imu_status_before_ == ImuStatus::kReady && status != ImuStatus::kReady;
@@ -189,11 +241,165 @@ void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
   }
 }
 
-void LoopCore::computeMotorCommands() noexcept {
-  const std::int16_t armed_command = vehicle_.motorsEnabled() ? config_.idle_command : 0;
-  for (std::size_t motor = 0; motor < can::kMotorCount; ++motor) {
-    motor_command_[motor] = zero_cycles_owed_[motor] > 0 ? std::int16_t{0} : armed_command;
+void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {
+  const ImuView& imu = imu_.view();
+  if (imu.collisions > collisions_reported_) {
+    collisions_reported_ = imu.collisions;
+    sink_.publish(
+        Record::of(EventRecord{.time_ns = now_ns,
+                               .kind = EventKind::kCollision,
+                               .from = vehicle_.state(),
+                               .to = vehicle_.state(),
+                               .value = imu.collisions,
+                               .mode_from = modes_.mode(),
+                               .mode_to = modes_.mode(),
+                               .peak_m_s2 = static_cast<float>(imu.collision_peak_m_s2),
+                               .delta_v_m_s = static_cast<float>(imu.collision_delta_v_m_s)}));
   }
+  if (vehicle_.state() != VehicleState::kArmed || !config_.recovery_enabled ||
+      imu.status != ImuStatus::kReady) {
+    publishModeChange(modes_.reset(now_ns), now_ns);
+    return;
+  }
+  if (modes_.mode() == control::FlightMode::kNormal) {
+    descent_m_s_ = 0.0;
+  } else {
+    descent_m_s_ += imu.accel_world_m_s2.z() * static_cast<double>(config_.period_ns) * 1e-9;
+  }
+  const control::ModeTransition t =
+      modes_.step({.now_ns = now_ns,
+                   .collision_detected = imu.collision_detected,
+                   .contact_active = imu.collision_in_contact,
+                   .strong_collision = imu.collision_strong,
+                   .state = control::tiltCoordinates(imu.attitude, imu.rate_rad_s),
+                   .descent_m_s = descent_m_s_});
+  publishModeChange(t, now_ns);
+  if (t.to == control::FlightMode::kRecovery && t.from != control::FlightMode::kRecovery) {
+    // Level with the heading the vehicle has now; the controller starts from a clean memory.
+    recovery_setpoint_ = control::levelAttitudeOf(imu.attitude);
+    controller_.reset();
+  }
+}
+
+void LoopCore::publishModeChange(const control::ModeTransition& t, std::int64_t now_ns) noexcept {
+  if (t.cause == control::ModeCause::kNone) {
+    return;
+  }
+  sink_.publish(Record::of(EventRecord{.time_ns = now_ns,
+                                       .kind = EventKind::kModeChanged,
+                                       .from = vehicle_.state(),
+                                       .to = vehicle_.state(),
+                                       .mode_from = t.from,
+                                       .mode_to = t.to,
+                                       .mode_cause = t.cause,
+                                       .peak_m_s2 = static_cast<float>(t.guard_value)}));
+}
+
+double LoopCore::batteryVoltageV() const noexcept {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t motor = 0; motor < can::kMotorCount; ++motor) {
+    const can::EscReport& report = esc_.report(motor);
+    if (report.status_seen && report.voltage_v > 0.0F) {
+      sum += double{report.voltage_v};
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : 0.0;  // 0: the motor model falls back to nominal
+}
+
+void LoopCore::allMotors(std::int16_t command) noexcept {
+  motor_command_.fill(command);
+}
+
+void LoopCore::runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
+                             control::ControlProfile profile, std::int64_t now_ns) noexcept {
+  const ImuView& imu = imu_.view();
+  const double dt_s =
+      controlling_ && last_control_ns_ > 0
+          ? std::clamp(static_cast<double>(now_ns - last_control_ns_) * 1e-9, 0.0, 0.1)
+          : static_cast<double>(config_.period_ns) * 1e-9;
+  control_ = controller_.step({.q_world_from_body = imu.attitude,
+                               .rate_rad_s = imu.rate_rad_s,
+                               .q_setpoint = q_setpoint,
+                               .collective_thrust_n = collective_n,
+                               .battery_voltage_v = batteryVoltageV(),
+                               .dt_s = dt_s,
+                               .profile = profile});
+  motor_command_ = control_.raw_command;
+  controlling_ = true;
+  last_control_ns_ = now_ns;
+}
+
+void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
+  const bool was_controlling = controlling_;
+  controlling_ = false;
+  const VehicleState state = vehicle_.state();
+  const ImuView& imu = imu_.view();
+  if (!vehicle_.motorsEnabled()) {
+    allMotors(0);
+    flying_ = false;
+  } else if (state == VehicleState::kArmed) {
+    flying_ = flying_ || setpoint_stream_.streaming();
+    switch (modes_.mode()) {
+      case control::FlightMode::kNormal:
+        if (flying_ && imu.status == ImuStatus::kReady) {
+          const Setpoint& s = setpoint_stream_.current();
+          const Eigen::Quaterniond q(s.attitude_wxyz[0], s.attitude_wxyz[1], s.attitude_wxyz[2],
+                                     s.attitude_wxyz[3]);
+          const double collective_n = double{s.collective_thrust} * 4.0 *
+                                      config_.controller.airframe.max_thrust_per_motor_n;
+          runController(q.normalized(), collective_n, control::ControlProfile::kNormal, now_ns);
+        } else {
+          allMotors(config_.idle_command);  // armed on the ground: idle until a stream flies it
+        }
+        break;
+      case control::FlightMode::kCollision:
+        allMotors(config_.idle_command);
+        break;
+      case control::FlightMode::kIdling:
+        allMotors(config_.idling_command);
+        break;
+      case control::FlightMode::kRecovery:
+        runController(
+            recovery_setpoint_,
+            std::clamp(config_.hover_thrust_n *
+                           (1.0 + config_.descent_gain_1_s * descent_m_s_ / kStandardGravityM_s2),
+                       0.0, 3.0 * config_.hover_thrust_n),
+            control::ControlProfile::kRecovery, now_ns);
+        break;
+    }
+  } else {  // FAILSAFE
+    const double descent_n = config_.failsafe_descent_fraction * config_.hover_thrust_n;
+    if (!flying_) {
+      allMotors(config_.idle_command);
+    } else if (imu.status == ImuStatus::kReady) {
+      runController(control::levelAttitudeOf(imu.attitude), descent_n,
+                    control::ControlProfile::kNormal, now_ns);
+    } else {
+      // No attitude: equal thrust on all four, the descent thrust open loop.
+      const double per_motor = descent_n / 4.0;
+      const double command =
+          std::sqrt(per_motor / config_.controller.airframe.max_thrust_per_motor_n);
+      allMotors(static_cast<std::int16_t>(std::clamp(
+          std::lround(command * double{dronecan::RawCommand::kCommandMax}),
+          static_cast<long>(config_.idle_command), long{dronecan::RawCommand::kCommandMax})));
+    }
+  }
+  if (controlling_ && !was_controlling) {
+    // Entering closed loop: the next dt is one period, the memories are fresh.
+    last_control_ns_ = now_ns;
+  }
+  if (!controlling_) {
+    control_ = {};
+  }
+  for (std::size_t motor = 0; motor < can::kMotorCount; ++motor) {
+    if (zero_cycles_owed_[motor] > 0) {
+      motor_command_[motor] = 0;
+    }
+  }
+  expected_thrust_.update(motor_command_, batteryVoltageV(),
+                          static_cast<double>(config_.period_ns) * 1e-9);
 }
 
 void LoopCore::sendRawCommand() noexcept {
@@ -250,6 +456,21 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
   record.imu_sample_time_ns = imu.sample_time_ns;
   record.imu_samples_total = imu.samples_total;
   record.imu_fifo_overflows = imu.fifo_overflows;
+  record.mode = modes_.mode();
+  record.collision_active = imu.collision_active;
+  record.collision_strong = imu.collision_strong;
+  record.horizontal_residual_m_s2 = static_cast<float>(imu.horizontal_residual_m_s2);
+  record.collision_peak_m_s2 = static_cast<float>(imu.collision_peak_m_s2);
+  record.collision_delta_v_m_s = static_cast<float>(imu.collision_delta_v_m_s);
+  record.guard_value = static_cast<float>(modes_.guardValue());
+  for (int axis = 0; axis < 3; ++axis) {
+    const auto i = static_cast<std::size_t>(axis);
+    record.rate_setpoint_rad_s[i] = static_cast<float>(control_.rate_setpoint_rad_s[axis]);
+    record.torque_setpoint_n_m[i] = static_cast<float>(control_.torque_setpoint_n_m[axis]);
+  }
+  record.collective_setpoint_n = static_cast<float>(control_.collective_setpoint_n);
+  record.allocation_saturated = control_.allocation.roll_pitch_saturated;
+  record.battery_voltage_v = static_cast<float>(batteryVoltageV());
   record.imu_samples_lost = imu.samples_lost;
   record.imu_errors = imu.errors;
   record.attitude_wxyz = {

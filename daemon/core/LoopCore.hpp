@@ -13,19 +13,34 @@
 //   4. commands       take up to kMaxCommandsPerCycle from the ring
 //   5. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor)
 //   6. vehicle        setpoint stream timeout, operator commands, ESC and IMU failsafe
-//      (the collision detector and the controller join here, as stages of their own)
-//   7. motors         idle while ARMED/FAILSAFE, zero otherwise, zero to an ESC that must see one
+//   6b. modes         while ARMED, the recovery automaton on the detector's output (FlightModes)
+//   7. motors         the controller by mode (below), zero to an ESC that must see one
 //   8. RawCommand     exactly one per cycle
 //   9. broadcasts     ArmingStatus and NodeStatus, by time
 //  10. record         one CycleRecord (the events went out as they happened)
+//
+// The motors by state and mode:
+//   DISARMED, KILLED      zero
+//   ARMED, NORMAL         no setpoint stream since arming: every motor at idle (armed on the
+//                         ground); a stream: the attitude controller tracks its setpoint
+//   ARMED, COLLISION      every motor at the idle floor, the controller off (never stopped: a
+//                         sensorless motor needs 0.1 s to restart)
+//   ARMED, IDLING         every motor at the idling throttle
+//   ARMED, RECOVERY       the recovery controller drives the attitude level (yaw kept), the
+//                         collective cut while the thrust axis points down
+//   FAILSAFE              flying (a stream ran): level at the descent thrust, with the attitude
+//                         if the IMU is ready, open loop if not; never flying: idle
 #include <array>
 #include <cstddef>
 #include <cstdint>
 
 #include "can/esc/EscLink.hpp"
 #include "config/Config.hpp"
+#include "control/AttitudeThrustController.hpp"
+#include "control/FlightModes.hpp"
 #include "daemon/core/Command.hpp"
 #include "daemon/core/EscMonitor.hpp"
+#include "daemon/core/ExpectedThrust.hpp"
 #include "daemon/core/ImuSource.hpp"
 #include "daemon/core/PeriodicSchedule.hpp"
 #include "daemon/core/Ports.hpp"
@@ -52,6 +67,24 @@ struct LoopCoreConfig {
   /// Cycles of zero command an ESC gets after arming or after it rebooted, before idle [cycles].
   /// Two, so that a zero follows the ArmingStatus 255 sent at the end of the first one.
   std::uint8_t zero_command_cycles = 2;
+
+  /// The loop's period [ns].
+  std::int64_t period_ns = 1'000'000;
+  /// The controllers (normal and recovery profiles) and the airframe they model.
+  control::AttitudeThrustConfig controller = control::defaultAttitudeThrustConfig();
+  /// false: the baseline (collision handling off, the normal controller only).
+  bool recovery_enabled = true;
+  control::FlightModesConfig modes{};
+  /// RawCommand of every motor in IDLING [0, 8191].
+  std::int16_t idling_command = 0;
+  /// The collective that holds the vehicle up, m g [N].
+  double hover_thrust_n = 0.536 * 9.80665;
+  /// RECOVERY's collective: hover + m descent_gain v_down [1/s], so that the fall the tumble gave
+  /// the vehicle is stopped (v_down integrated from the world acceleration since the collision).
+  double descent_gain_1_s = 8.0;
+  /// FAILSAFE in the air: this fraction of the hover thrust, a slow descent [0, 1].
+  double failsafe_descent_fraction = 0.9;
+  ExpectedThrust::Params motors{};
 };
 
 /// The loop core's settings from a validated configuration.
@@ -92,6 +125,8 @@ class LoopCore {
   }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_; }
   [[nodiscard]] const ImuView& imu() const noexcept { return imu_.view(); }
+  [[nodiscard]] control::FlightMode mode() const noexcept { return modes_.mode(); }
+  [[nodiscard]] const control::ControlOutput& lastControl() const noexcept { return control_; }
 
  private:
   void reportShell(std::int64_t now_ns) noexcept;
@@ -99,7 +134,13 @@ class LoopCore {
   void drainCommands() noexcept;
   void observeEscs(std::int64_t now_ns) noexcept;
   void runVehicle(std::int64_t now_ns) noexcept;
-  void computeMotorCommands() noexcept;
+  void runFlightModes(std::int64_t now_ns) noexcept;
+  void publishModeChange(const control::ModeTransition& t, std::int64_t now_ns) noexcept;
+  void computeMotorCommands(std::int64_t now_ns) noexcept;
+  void runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
+                     control::ControlProfile profile, std::int64_t now_ns) noexcept;
+  void allMotors(std::int16_t command) noexcept;
+  [[nodiscard]] double batteryVoltageV() const noexcept;
   void sendRawCommand() noexcept;
   void sendBroadcasts(std::int64_t now_ns) noexcept;
   void publishCycle(std::int64_t now_ns) noexcept;
@@ -128,6 +169,20 @@ class LoopCore {
   /// Zero-command cycles still owed to each motor before it may spin.
   std::array<std::uint8_t, can::kMotorCount> zero_cycles_owed_{};
   std::array<std::int16_t, can::kMotorCount> motor_command_{};
+
+  control::AttitudeThrustController controller_;
+  control::IdlingTargetBox guard_{};
+  control::FlightModes modes_;
+  ExpectedThrust expected_thrust_;
+  Eigen::Quaterniond recovery_setpoint_ = Eigen::Quaterniond::Identity();
+  control::ControlOutput control_{};
+  bool controlling_ = false;  // the controller produced this cycle's commands
+  bool flying_ = false;       // a setpoint stream has run since arming
+  std::int64_t last_control_ns_ = 0;
+  std::uint64_t collisions_reported_ = 0;
+  /// Vertical speed since the last collision, down positive [m/s]: the world acceleration
+  /// (eq. 11) integrated from the impact, where level flight had none.
+  double descent_m_s_ = 0.0;
 
   ImuStatus imu_status_before_ = ImuStatus::kStarting;
   bool imu_lost_ = false;  // this cycle's update took the IMU from kReady to not ready

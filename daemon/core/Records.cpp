@@ -46,6 +46,10 @@ const char* toString(EventKind kind) noexcept {
       return "imu_status_changed";
     case EventKind::kImuFault:
       return "imu_fault";
+    case EventKind::kModeChanged:
+      return "mode_changed";
+    case EventKind::kCollision:
+      return "collision";
   }
   return "?";
 }

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "control/FlightModeTypes.hpp"
+
 namespace qrecover::daemon {
 
 enum class VehicleState : std::uint8_t {
@@ -29,6 +31,8 @@ enum class EventKind : std::uint8_t {
   kSetpointStreamStarted,  ///< the first sample of a setpoint stream arrived
   kImuStatusChanged,       ///< value = the new ImuStatus
   kImuFault,               ///< reason = which fault, value = how many since the last report
+  kModeChanged,            ///< mode_from -> mode_to with mode_cause (the recovery automaton)
+  kCollision,              ///< the detector fired: peak and delta_v so far, value = event count
 };
 
 /// Where the IMU path stands (daemon/core/ImuPipeline).
@@ -93,6 +97,20 @@ struct CycleRecord {
   std::array<float, 3> rate_rad_s{};        ///< bias-corrected body rates
   std::array<float, 3> accel_world_m_s2{};  ///< eq. 11: the vehicle's acceleration, NED
   std::array<float, 3> gyro_bias_rad_s{};   ///< the estimate in use
+
+  // Collision recovery (control/FlightModes, estimation/CollisionDetector, control/).
+  control::FlightMode mode = control::FlightMode::kNormal;
+  bool collision_active = false;          ///< the detector's event is open
+  bool collision_strong = false;          ///< its strength says IDLING
+  float horizontal_residual_m_s2 = 0.0F;  ///< eq. 12's quantity, thrust removed
+  float collision_peak_m_s2 = 0.0F;       ///< the open (or last) impact
+  float collision_delta_v_m_s = 0.0F;
+  float guard_value = 0.0F;  ///< the IDLING -> RECOVERY guard's value (<= 0: inside), 0 elsewhere
+  std::array<float, 3> rate_setpoint_rad_s{};  ///< omega_des (eq. 15), 0 when not controlling
+  std::array<float, 3> torque_setpoint_n_m{};  ///< tau_des (eq. 17)
+  float collective_setpoint_n = 0.0F;          ///< after the RECOVERY cut
+  bool allocation_saturated = false;           ///< roll/pitch torque did not fit
+  float battery_voltage_v = 0.0F;              ///< from the ESCs, 0 if none reported
 };
 
 struct EventRecord {
@@ -106,6 +124,14 @@ struct EventRecord {
   /// Event-specific: missed periods (kOverrun), the stale mask (arm refused for kEscStale),
   /// the ESC's reboot count (kEscRebooted).
   std::uint64_t value = 0;
+  /// kModeChanged: the recovery automaton's transition and its cause.
+  control::FlightMode mode_from = control::FlightMode::kNormal;
+  control::FlightMode mode_to = control::FlightMode::kNormal;
+  control::ModeCause mode_cause = control::ModeCause::kNone;
+  /// kCollision: the impact's peak horizontal residual [m/s^2] and velocity change [m/s];
+  /// kModeChanged into RECOVERY from IDLING: the guard's value.
+  float peak_m_s2 = 0.0F;
+  float delta_v_m_s = 0.0F;
 };
 
 struct Record {

@@ -427,9 +427,18 @@ TEST_F(LoopCoreTest, SetpointStreamTimeoutWhileArmedGivesFailsafe) {
   EXPECT_EQ(changed.back().to, VehicleState::kFailsafe);
   EXPECT_EQ(changed.back().reason, Reason::kSetpointTimeout);
 
-  // FAILSAFE keeps the motors at idle, holds level hover, and says WARNING in its heartbeat.
+  // FAILSAFE after flying holds level at 0.9 of the hover thrust (a slow descent: there is no
+  // altitude sensor), and says WARNING in its heartbeat. Level and still, the four motors share
+  // it equally: command = sqrt(0.9 m g / 4 / T_max) of full scale at the nominal voltage.
   h.steps(1'500);
-  EXPECT_EQ(h.sink().lastCycle().command, all(idleOf(h.config())));
+  const auto command = h.sink().lastCycle().command;
+  const double descent = std::sqrt(0.9 * h.config().airframe.mass_kg * 9.80665 / 4.0 /
+                                   h.config().airframe.max_thrust_per_motor_n) *
+                         8191.0;
+  for (std::size_t motor = 0; motor < 4; ++motor) {
+    EXPECT_NEAR(command[motor], descent, 30.0) << "motor " << motor + 1;
+    EXPECT_EQ(command[motor], command[0]);
+  }
   EXPECT_FALSE(h.sink().lastCycle().setpoint_from_stream);
   EXPECT_EQ(nodeStatuses(h).back().node.health, dronecan::NodeStatus::Health::kWarning);
   EXPECT_EQ(armingStatuses(h).back().arming, dronecan::ArmingStatus::kStatusFullyArmed);

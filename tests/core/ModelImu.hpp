@@ -37,6 +37,9 @@ class ModelImu final : public ImuSource {
     pipeline_.update(now_ns, sink);
   }
   [[nodiscard]] const ImuView& view() const noexcept override { return pipeline_.view(); }
+  void setFlightContext(double expected_thrust_n, bool untrusted) noexcept override {
+    pipeline_.setFlightContext(expected_thrust_n, untrusted);
+  }
 
   emu::Icm42688Model& model() noexcept { return model_; }
   const ImuPipeline& pipeline() const noexcept { return pipeline_; }

@@ -19,6 +19,7 @@ class ReadyImu final : public ImuSource {
     view_.status = ready_ ? ImuStatus::kReady : ImuStatus::kLost;
   }
   [[nodiscard]] const ImuView& view() const noexcept override { return view_; }
+  void setFlightContext(double /*expected_thrust_n*/, bool /*untrusted*/) noexcept override {}
   /// false: the IMU stops delivering (as when the driver resets the sensor).
   void setReady(bool ready) noexcept { ready_ = ready; }
 
