@@ -15,8 +15,17 @@ std::array<double, 3> arrayOf(const Eigen::Vector3d& v) noexcept {
 
 VehicleEmulator::VehicleEmulator(plant::ScenarioPlant& plant, const VehicleEmulatorConfig& config,
                                  std::int64_t start_ns)
-    : scenario_plant_(plant), quad_(plant.quadrotor()), config_(config), time_ns_(start_ns) {
+    : scenario_plant_(plant),
+      quad_(plant.quadrotor()),
+      config_(config),
+      time_ns_(start_ns),
+      initial_state_(plant.quadrotor().state()) {
   registers_.setTime(start_ns);
+  if (config.hold_until_ns > start_ns && plant.scenario().mode == plant::RunMode::kFree) {
+    const Eigen::Vector3d rpy = plant.scenario().attitude_rad;
+    hold_.emplace(initial_state_.position_m, rpy.x(), rpy.y(), rpy.z());
+    quad_.setPrescribedMotion(&*hold_);
+  }
 }
 
 void VehicleEmulator::setEscOutputs(const std::array<std::int16_t, 4>& outputs) {
@@ -45,6 +54,17 @@ void VehicleEmulator::restartSampleClock(int rate_hz) {
 }
 
 void VehicleEmulator::advanceTo(std::int64_t now_ns) {
+  if (hold_ && now_ns >= config_.hold_until_ns) {
+    advancePlantTo(config_.hold_until_ns);
+    // Released: free dynamics from the scenario's initial state, at the held place.
+    quad_.setPrescribedMotion(nullptr);
+    quad_.setState(initial_state_);
+    hold_.reset();
+  }
+  advancePlantTo(now_ns);
+}
+
+void VehicleEmulator::advancePlantTo(std::int64_t now_ns) {
   if (now_ns <= time_ns_) {
     return;
   }

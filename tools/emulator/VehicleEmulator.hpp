@@ -29,6 +29,11 @@ struct VehicleEmulatorConfig {
   /// without a controller); false: the ESC outputs drive them.
   bool open_loop = false;
   double die_temperature_c = 35.0;  ///< what the FIFO's temperature byte reports [degC]
+  /// Free-mode scenarios: the vehicle is held where it starts (kinematic, still, motors running)
+  /// until this host time [ns], then released with the scenario's velocity and rates; 0: from the
+  /// start. The daemon comes up, measures its gyro bias at rest and is armed and streaming its
+  /// setpoint before the run begins, as on a test flight.
+  std::int64_t hold_until_ns = 0;
 };
 
 class VehicleEmulator {
@@ -55,6 +60,7 @@ class VehicleEmulator {
 
  private:
   void restartSampleClock(int rate_hz);
+  void advancePlantTo(std::int64_t now_ns);
 
   plant::ScenarioPlant& scenario_plant_;
   plant::Quadrotor& quad_;
@@ -66,6 +72,8 @@ class VehicleEmulator {
   std::int64_t time_ns_;
   std::uint64_t samples_pushed_ = 0;
   plant::ImuMeasurement last_measurement_{};
+  plant::RigidBodyState initial_state_;
+  std::optional<plant::HoverMotion> hold_;
 };
 
 }  // namespace qrecover::emu

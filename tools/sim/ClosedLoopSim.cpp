@@ -1,6 +1,7 @@
 #include "tools/sim/ClosedLoopSim.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "can/esc/EscLinkFromConfig.hpp"
 #include "tools/plant/PrescribedMotion.hpp"
@@ -35,7 +36,7 @@ plant::Scenario ClosedLoopSim::withImuOf(const config::Config& config, plant::Sc
 }
 
 ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario& scenario,
-                             RecordObserver observer, std::int64_t start_ns)
+                             RecordObserver observer, double hold_s, std::int64_t start_ns)
     : config_(config),
       period_ns_(1'000'000'000 / std::max(config.loop.rate_hz, 1)),
       start_ns_(start_ns),
@@ -44,7 +45,9 @@ ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario
       loop_port_(bus_.addPort()),
       escs_(esc_port_, escConfigsOf(config)),
       plant_(withImuOf(config, scenario), start_ns),
-      vehicle_(plant_, {}, start_ns),
+      vehicle_(plant_,
+               {.hold_until_ns = start_ns + static_cast<std::int64_t>(std::llround(hold_s * 1e9))},
+               start_ns),
       link_(loop_port_, can::escLinkConfigFrom(config)),
       imu_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
       sink_(std::move(observer)),

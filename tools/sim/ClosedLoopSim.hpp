@@ -38,8 +38,11 @@ class ClosedLoopSim {
  public:
   /// The loop at config.loop.rate_hz, the plant from `scenario` with the IMU mounted as the
   /// config says; the clock starts at start_ns.
+  /// hold_s: a free-mode scenario's vehicle is held still where it starts for this long, then
+  /// released with its initial velocity (VehicleEmulatorConfig::hold_until_ns).
   ClosedLoopSim(const config::Config& config, const plant::Scenario& scenario,
-                RecordObserver observer = {}, std::int64_t start_ns = 1'000'000'000);
+                RecordObserver observer = {}, double hold_s = 0.0,
+                std::int64_t start_ns = 1'000'000'000);
   ClosedLoopSim(const ClosedLoopSim&) = delete;
   ClosedLoopSim& operator=(const ClosedLoopSim&) = delete;
 

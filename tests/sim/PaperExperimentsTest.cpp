@@ -1,0 +1,77 @@
+// The paper's four experiments (§5), in process on the loop core and the plant: the 0.5 and
+// 2.0 m/s wall hits, each with the baseline (recovery off: the normal controller alone with
+// PX4-like limits) and with the recovery strategy. Prints each run's figures: the time from the
+// impact to the recovery target set, the peak tilt and rate, the altitude lost.
+//
+// What the baseline does here is its own outcome, asserted as measured: on this plant the
+// PX4-like controller, which never lets go of the vehicle, also levels it after both hits, with a
+// smaller roll and less altitude lost at 2.0 m/s than the strategy, whose COLLISION and IDLING
+// modes hold the motors low while the vehicle rolls past 90 deg (the paper's "rolled over").
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "config/Config.hpp"
+#include "tools/sim/Experiment.hpp"
+
+namespace qrecover::sim {
+namespace {
+
+ExperimentResult fly(const char* scenario, bool recovery) {
+  ExperimentSpec spec;
+  spec.config = config::defaults();
+  spec.config.recovery.enabled = recovery;
+  spec.scenario = plant::loadScenario(std::string(QRECOVER_SCENARIOS) + "/" + scenario);
+  const ExperimentResult r = runExperiment(spec);
+  std::printf(
+      "%s %s: impact at %.3f s, detected %.1f ms later; modes %s; recovered %s in %.3f s; peak "
+      "tilt %.1f deg, peak rate %.0f deg/s, altitude lost %.2f m, crashed %s\n",
+      scenario, recovery ? "recovery" : "baseline", r.impact_s, r.detection_delay_s * 1e3,
+      r.modeSequence().c_str(), r.recovered ? "yes" : "no", r.time_to_target_s, r.peak_tilt_deg,
+      r.peak_rate_deg_s, r.altitude_lost_m, r.crashed ? "yes" : "no");
+  for (const ModeStep& m : r.modes) {
+    std::printf("  %+.3f s -> %s (%s)\n", m.time_s, control::toString(m.to),
+                control::toString(m.cause));
+  }
+  return r;
+}
+
+TEST(PaperExperiments, HalfAMetrePerSecondWithRecovery) {
+  const ExperimentResult r = fly("wall_0p5.toml", true);
+  ASSERT_TRUE(r.armed);
+  ASSERT_TRUE(r.impact);
+  EXPECT_GE(r.detection_delay_s, 0.0);
+  EXPECT_LT(r.detection_delay_s, 0.005);
+  EXPECT_TRUE(r.recovered);
+  EXPECT_FALSE(r.crashed);
+  EXPECT_EQ(r.modeSequence(), "NORMAL>COLLISION>RECOVERY>NORMAL") << "a weak hit skips IDLING";
+}
+
+TEST(PaperExperiments, TwoMetresPerSecondWithRecovery) {
+  const ExperimentResult r = fly("wall_2p0.toml", true);
+  ASSERT_TRUE(r.armed);
+  ASSERT_TRUE(r.impact);
+  EXPECT_LT(r.detection_delay_s, 0.005);
+  EXPECT_TRUE(r.recovered);
+  EXPECT_FALSE(r.crashed);
+  EXPECT_GT(r.peak_tilt_deg, 90.0) << "the 2.0 m/s hit rolls the vehicle over";
+  EXPECT_EQ(r.modeSequence(), "NORMAL>COLLISION>IDLING>RECOVERY>NORMAL");
+}
+
+TEST(PaperExperiments, HalfAMetrePerSecondBaseline) {
+  const ExperimentResult r = fly("wall_0p5.toml", false);
+  ASSERT_TRUE(r.impact);
+  EXPECT_EQ(r.modeSequence(), "NORMAL") << "collision handling is off";
+  EXPECT_TRUE(r.recovered);
+}
+
+TEST(PaperExperiments, TwoMetresPerSecondBaseline) {
+  const ExperimentResult r = fly("wall_2p0.toml", false);
+  ASSERT_TRUE(r.impact);
+  EXPECT_EQ(r.modeSequence(), "NORMAL");
+  EXPECT_TRUE(r.recovered);
+  EXPECT_LT(r.peak_tilt_deg, 90.0) << "the baseline never lets go: it does not roll over";
+}
+
+}  // namespace
+}  // namespace qrecover::sim

@@ -1,0 +1,57 @@
+#pragma once
+// One collision experiment as the paper flies it (§5), in process on ClosedLoopSim: the vehicle is
+// held still where the scenario starts while qrecoverd's loop core comes up (IMU bring-up, gyro
+// bias at rest), is armed and streams a level setpoint at hover thrust (qrecoverctl's stream, at
+// 50 Hz); then it is released with the scenario's velocity toward the wall and flies until the
+// end. What happens is measured on the plant's truth and the loop's records: the impact, the mode
+// sequence, the time from the impact to the recovery target set, the peak tilt and rate, the
+// altitude lost, a crash (the ground touched).
+#include <string>
+#include <vector>
+
+#include "config/Config.hpp"
+#include "control/FlightModes.hpp"
+#include "tools/plant/Scenario.hpp"
+
+namespace qrecover::sim {
+
+struct ExperimentSpec {
+  config::Config config;
+  plant::Scenario scenario;
+  double hold_s = 1.5;   ///< held still before the release [s]: > the gyro calibration
+  double after_s = 3.0;  ///< flown after the release [s]
+  /// The setpoint's heading [rad]: the scenario's initial yaw unless set.
+  bool yaw_from_scenario = true;
+  /// The config's accelerometer calibration set to the scenario's sensor errors, as a bench
+  /// calibration would leave it (an uncalibrated 20 mg bias tilts level flight by 1.1 deg and, with
+  /// no position control, flies the vehicle back into the wall).
+  bool calibrate_accelerometer = true;
+};
+
+struct ModeStep {
+  double time_s = 0.0;  ///< since the impact (negative: before it) [s]
+  control::FlightMode to = control::FlightMode::kNormal;
+  control::ModeCause cause = control::ModeCause::kNone;
+};
+
+struct ExperimentResult {
+  bool armed = false;             ///< the loop armed before the release
+  bool impact = false;            ///< the vehicle touched the wall
+  double impact_s = 0.0;          ///< time of the first wall contact since the release [s]
+  double detection_delay_s = -1;  ///< impact to the detector's collision event [s], -1: none
+  /// Back in the target set (tilt <= 3 deg, roll/pitch rates <= 15 deg/s on the truth, for
+  /// 50 ms) without touching the ground; the time from the impact to its entry [s].
+  bool recovered = false;
+  double time_to_target_s = -1.0;
+  int wall_contacts = 0;             ///< contact episodes with the wall after the first
+  double peak_tilt_deg = 0.0;        ///< after the impact, truth
+  double peak_rate_deg_s = 0.0;      ///< |omega| after the impact, truth
+  double altitude_lost_m = 0.0;      ///< the lowest point after the impact below the impact's
+  bool crashed = false;              ///< the ground touched
+  std::vector<ModeStep> modes;       ///< the recovery automaton's transitions
+  std::string modeSequence() const;  ///< e.g. "NORMAL>COLLISION>IDLING>RECOVERY>NORMAL"
+};
+
+ExperimentResult runExperiment(const ExperimentSpec& spec);
+
+}  // namespace qrecover::sim
