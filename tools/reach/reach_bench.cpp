@@ -129,7 +129,8 @@ Figures measure(const char* benchmark, double reference, const Options& options,
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
     const double used = cpuSeconds() - cpuStart;
     const double others = otherWork.others();
-    if (others > 0.05 * seconds) {
+    // /proc/stat counts in 10 ms ticks: below 20 ms the difference is rounding.
+    if (others > std::max(0.05 * seconds, 0.02)) {
       std::fprintf(stderr,
                    "warning: %s run %d: other processes used %.2f CPU-s during this %.2f s "
                    "solve; the figures are low and noisy\n",
