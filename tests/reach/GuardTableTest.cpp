@@ -1,5 +1,6 @@
 // The guard table file: header fields, checksums, and the writer's validation.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>

@@ -134,6 +134,53 @@ void checkBuildsAgree() {
   }
 }
 
+template <class Real>
+void checkStageBuildsAgree() {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> uniform(-2.0, 2.0);
+  const std::size_t n = 203;
+  const std::size_t run = 208;
+  std::vector<Real> data(12 * run);
+  for (auto& v : data) {
+    v = static_cast<Real>(uniform(random));
+  }
+  StageRow<Real> row;
+  row.length = n;
+  row.runLength = run;
+  row.dims = 3;
+  row.hamiltonian = data.data();
+  for (std::size_t d = 0; d < 3; ++d) {
+    row.left[d] = data.data() + (1 + d) * run;
+    row.right[d] = data.data() + (4 + d) * run;
+    row.alpha[d] = data.data() + (7 + d) * run;
+  }
+  row.previousWeight = Real(0.75);
+  row.eulerWeight = Real(0.25);
+  row.dt = Real(0.0123);
+  row.x0 = data.data() + 10 * run;
+  row.x = data.data() + 11 * run;
+  row.tube = true;
+  row.obstacle = data.data() + 2 * run;
+  std::vector<Real> rate(run), reference(n), other(n);
+  row.rate = rate.data();
+  row.y = reference.data();
+  laxFriedrichsStageFor(Isa::kBaseline, row);
+  for (const Isa isa : {Isa::kAvx2, Isa::kAvx512}) {
+    if (!isaAvailable(isa)) {
+      continue;
+    }
+    row.y = other.data();
+    laxFriedrichsStageFor(isa, row);
+    EXPECT_EQ(std::memcmp(reference.data(), other.data(), n * sizeof(Real)), 0)
+        << "isa " << static_cast<int>(isa);
+  }
+}
+
+TEST(KernelTest, StageBuildsAgreeBitForBit) {
+  checkStageBuildsAgree<float>();
+  checkStageBuildsAgree<double>();
+}
+
 TEST(KernelTest, InstructionSetBuildsAgreeBitForBitFloat) {
   checkBuildsAgree<float>();
 }

@@ -68,6 +68,21 @@ void laxFriedrichsStage(const StageRow<Real>& row) {
   }
 }
 
+template <class Real>
+void laxFriedrichsStageFor(Isa isa, const StageRow<Real>& row) {
+  switch (isa) {
+    case Isa::kBaseline:
+      baseline::laxFriedrichsStage<Real>(row);
+      return;
+    case Isa::kAvx2:
+      avx2::laxFriedrichsStage<Real>(row);
+      return;
+    case Isa::kAvx512:
+      avx512::laxFriedrichsStage<Real>(row);
+      return;
+  }
+}
+
 bool isaAvailable(Isa isa) noexcept {
   switch (isa) {
     case Isa::kBaseline:
@@ -85,7 +100,8 @@ bool isaAvailable(Isa isa) noexcept {
                                         Real*, Real*, Real*);                                  \
   template void upwindDerivativesFor<Real>(Isa, Scheme, const StencilRows<Real>&, std::size_t, \
                                            Real, Real*, Real*, Real*);                         \
-  template void laxFriedrichsStage<Real>(const StageRow<Real>&);
+  template void laxFriedrichsStage<Real>(const StageRow<Real>&);                               \
+  template void laxFriedrichsStageFor<Real>(Isa, const StageRow<Real>&);
 QRECOVER_INSTANTIATE(float)
 QRECOVER_INSTANTIATE(double)
 #undef QRECOVER_INSTANTIATE

@@ -5,6 +5,7 @@
 // the derivative kernels (FiniteDifferences.hpp), with the same guarantee of equal bits.
 #include <cstddef>
 
+#include "tools/reach/FiniteDifferences.hpp"
 #include "tools/reach/Grid.hpp"
 
 namespace qrecover::reach {
@@ -32,5 +33,10 @@ struct StageRow {
 /// Computes the row's stage (dispatched to the best instruction set, like upwindDerivatives).
 template <class Real>
 void laxFriedrichsStage(const StageRow<Real>& row);
+
+/// laxFriedrichsStage in one given build (isaAvailable(isa) must hold), for the test that the
+/// builds agree.
+template <class Real>
+void laxFriedrichsStageFor(Isa isa, const StageRow<Real>& row);
 
 }  // namespace qrecover::reach
