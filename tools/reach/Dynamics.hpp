@@ -107,6 +107,9 @@ class ControlAndDisturbanceAffine : public Dynamics<Real> {
 
   void f(std::span<const Real> x, std::span<const Real> u, std::span<const Real> d,
          std::span<Real> xdot) const override {
+    if (u.size() < M || d.size() < K || xdot.size() < N) {
+      throw std::invalid_argument("dynamics: an input or output has too few components");
+    }
     const State s = toState(x);
     const State f0 = self().drift(s);
     const auto g = self().controlGain(s);
@@ -125,6 +128,9 @@ class ControlAndDisturbanceAffine : public Dynamics<Real> {
 
   void optimalControl(std::span<const Real> x, std::span<const Real> p, Roles roles,
                       std::span<Real> u) const override {
+    if (u.size() < M) {
+      throw std::invalid_argument("dynamics: the control has too few components");
+    }
     const State s = toState(x);
     const Control c = transposeTimes<M>(self().controlGain(s), toState(p));
     const Control best = controlSet_.argmax(signed_(c, roles.control));
@@ -135,6 +141,9 @@ class ControlAndDisturbanceAffine : public Dynamics<Real> {
 
   void optimalDisturbance(std::span<const Real> x, std::span<const Real> p, Roles roles,
                           std::span<Real> d) const override {
+    if (d.size() < K) {
+      throw std::invalid_argument("dynamics: the disturbance has too few components");
+    }
     const State s = toState(x);
     const Disturbance c = transposeTimes<K>(self().disturbanceGain(s), toState(p));
     const Disturbance best = disturbanceSet_.argmax(signed_(c, roles.disturbance));
