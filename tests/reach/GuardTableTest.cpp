@@ -89,7 +89,10 @@ TEST(GuardTableTest, WriterRejectsLongNamesAndTooManyParameters) {
       std::invalid_argument);
   GuardTableInfo many{"s", "p", {}};
   for (int i = 0; i < 33; ++i) {
-    many.parameters.emplace_back("k" + std::to_string(i), 1.0);
+    // Appended, not "k" + to_string: GCC 12 at -O3 warns falsely (-Wrestrict) on the latter.
+    std::string name = std::to_string(i);
+    name.insert(0, 1, 'k');
+    many.parameters.emplace_back(name, 1.0);
   }
   EXPECT_THROW(encodeGuardTable(*s.grid, s.problem, s.options, t.solution, many),
                std::invalid_argument);
