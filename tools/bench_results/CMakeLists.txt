@@ -30,3 +30,8 @@ target_link_libraries(qrecover-ring-bench PRIVATE qrecover_bench_results Threads
 add_executable(qrecover-estimator-bench estimator_bench.cpp)
 qrecover_target_defaults(qrecover-estimator-bench)
 target_link_libraries(qrecover-estimator-bench PRIVATE qrecover_bench_results qrecover_estimation)
+
+add_executable(qrecover-control-bench control_bench.cpp)
+qrecover_target_defaults(qrecover-control-bench)
+target_link_libraries(qrecover-control-bench PRIVATE
+  qrecover_bench_results qrecover_control qrecover_estimation)

@@ -31,12 +31,17 @@
 
 #include "estimation/AttitudeEstimator.hpp"
 #include "estimation/ImuMounting.hpp"
+#include "tools/bench_results/BenchSupport.hpp"
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = qrecover::bench::BenchClock;
+using qrecover::bench::keep;
+using qrecover::bench::medianOfRuns;
+using qrecover::bench::unrepresentativeBuild;
+constexpr auto seconds = qrecover::bench::secondsOf;
 using qrecover::estimation::AttitudeEstimator;
 using qrecover::estimation::ImuMounting;
 using qrecover::estimation::ImuMountingConfig;
@@ -54,49 +59,7 @@ struct Options {
   std::uint64_t samples = 5'000'000;
 };
 
-// Figures from a debug or sanitizer build would mislead whoever reads the results file, so such
-// a build prints them but does not record them.
-const char* unrepresentativeBuild() {
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-  return "a sanitizer build";
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
-  return "a sanitizer build";
-#endif
-#endif
-#ifndef __OPTIMIZE__
-  return "an unoptimised build (configure with -DCMAKE_BUILD_TYPE=Release)";
-#else
-  return nullptr;
-#endif
-}
-
-// Keeps the compiler from discarding a value it could prove unused.
-template <class T>
-void keep(const T& value) {
-  asm volatile("" : : "g"(&value) : "memory");
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
-
-double seconds(Clock::duration d) {
-  return std::chrono::duration<double>(d).count();
-}
-
-template <class F>
-double medianOfRuns(int runs, F&& run) {
-  run();  // warm-up: caches, page faults, CPU frequency
-  std::vector<double> values;
-  for (int i = 0; i < runs; ++i) {
-    values.push_back(run());
-  }
-  return median(values);
-}
-
-/// Raw samples of a body tumbling at up to a few rad/s, with noise, in sensor axes.
+/// Raw samples of a body turning at up to 0.7 rad/s, with noise, in sensor axes.
 struct RawSample {
   Eigen::Vector3d accel_m_s2;
   Eigen::Vector3d gyro_rad_s;
@@ -109,7 +72,8 @@ std::vector<RawSample> makeRawTable() {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   for (std::size_t i = 0; i < kTableSize; ++i) {
     const double t = static_cast<double>(i) * 1e-3;
-    const Eigen::Vector3d rate(2.0 * std::sin(3.0 * t), 1.5 * std::cos(2.0 * t), 0.5);
+    // Below the estimator's 1 rad/s accelerometer rate gate, as in steady flight.
+    const Eigen::Vector3d rate(0.5 * std::sin(3.0 * t), 0.4 * std::cos(2.0 * t), 0.2);
     q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(rate.norm() * 1e-3, rate.normalized())))
             .normalized();
     table[i].accel_m_s2 = q.conjugate() * Eigen::Vector3d(0.0, 0.0, -kGravity_m_s2) +

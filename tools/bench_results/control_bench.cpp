@@ -1,0 +1,170 @@
+// qrecover-control-bench: the cost of one control step of the real-time loop, recorded in
+// bench/results.json (benchmark "recovery_control_step"):
+//
+//   detector_ns_per_sample   CollisionDetector::update for one IMU sample
+//   modes_ns_per_step        FlightModes::step with the tilt coordinates of the attitude
+//   controller_ns_per_step   AttitudeThrustController::step in RECOVERY: attitude (eq. 13-16),
+//                            rate (eq. 17), collective cut, allocation, motor model
+//   control_step_ns          the three together: what one 1 kHz cycle spends deciding the motors
+//
+// The inputs (a tumbling attitude, noisy samples, 4096 of them) are made before the clock starts.
+// Each figure is the median of several timed runs after an untimed warm-up.
+//
+//   qrecover-control-bench [--file F] [--no-record] [--runs N] [--steps N]
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "control/AttitudeThrustController.hpp"
+#include "control/FlightModes.hpp"
+#include "estimation/CollisionDetector.hpp"
+#include "tools/bench_results/BenchSupport.hpp"
+#include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/ResultsFile.hpp"
+
+namespace {
+
+using qrecover::bench::BenchClock;
+using qrecover::bench::keep;
+using qrecover::bench::medianOfRuns;
+using qrecover::bench::secondsOf;
+
+constexpr const char* kBenchmark = "recovery_control_step";
+constexpr std::size_t kTableSize = 4096;
+constexpr std::int64_t kPeriodNs = 1'000'000;
+
+struct Input {
+  qrecover::estimation::ImuSample sample;
+  Eigen::Quaterniond q;
+  Eigen::Vector3d rate;
+};
+
+std::vector<Input> makeTable() {
+  std::mt19937_64 rng(2);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<Input> table(kTableSize);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  for (std::size_t i = 0; i < kTableSize; ++i) {
+    const double t = static_cast<double>(i) * 1e-3;
+    const Eigen::Vector3d rate(8.0 * std::sin(3.0 * t), 4.0 * std::cos(2.0 * t), 0.5);
+    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(rate.norm() * 1e-3, rate.normalized())))
+            .normalized();
+    table[i].q = q;
+    table[i].rate = rate;
+    table[i].sample.accel_m_s2 =
+        Eigen::Vector3d(noise(rng), noise(rng), -qrecover::estimation::kGravity_m_s2);
+    table[i].sample.gyro_rad_s = rate;
+  }
+  return table;
+}
+
+double detectorNs(const std::vector<Input>& table, std::uint64_t steps) {
+  qrecover::estimation::CollisionDetector detector;
+  const auto start = BenchClock::now();
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    Input in = table[k % kTableSize];
+    in.sample.time_ns = static_cast<std::int64_t>(k + 1) * kPeriodNs;
+    keep(detector.update(in.sample, in.q, in.rate, 5.26));
+  }
+  return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
+}
+
+double modesNs(const std::vector<Input>& table, std::uint64_t steps) {
+  const qrecover::control::IdlingTargetBox guard;
+  qrecover::control::FlightModes modes({}, guard);
+  const auto start = BenchClock::now();
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    const Input& in = table[k % kTableSize];
+    // A collision every 4096 cycles, so every mode's row runs.
+    const bool hit = k % kTableSize == 0;
+    keep(modes.step({.now_ns = static_cast<std::int64_t>(k + 1) * kPeriodNs,
+                     .collision_detected = hit,
+                     .contact_active = hit,
+                     .strong_collision = true,
+                     .state = qrecover::control::tiltCoordinates(in.q, in.rate)}));
+  }
+  return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
+}
+
+double controllerNs(const std::vector<Input>& table, std::uint64_t steps) {
+  qrecover::control::AttitudeThrustController controller;
+  const auto start = BenchClock::now();
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    const Input& in = table[k % kTableSize];
+    keep(controller.step({.q_world_from_body = in.q,
+                          .rate_rad_s = in.rate,
+                          .q_setpoint = Eigen::Quaterniond::Identity(),
+                          .collective_thrust_n = 5.26,
+                          .battery_voltage_v = 15.8,
+                          .dt_s = 1e-3,
+                          .profile = qrecover::control::ControlProfile::kRecovery}));
+  }
+  return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
+}
+
+[[noreturn]] void usage(const char* error) {
+  std::fprintf(stderr,
+               "qrecover-control-bench: %s\n"
+               "usage: qrecover-control-bench [--file F] [--no-record] [--runs N] [--steps N]\n",
+               error);
+  std::exit(2);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::string file = qrecover::bench::defaultResultsPath().string();
+  bool record = true;
+  int runs = 7;
+  std::uint64_t steps = 2'000'000;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--no-record") {
+      record = false;
+    } else if (arg == "--file" && i + 1 < argc) {
+      file = argv[++i];
+    } else if (arg == "--runs" && i + 1 < argc) {
+      runs = std::max(1, std::atoi(argv[++i]));
+    } else if (arg == "--steps" && i + 1 < argc) {
+      steps = std::max<std::uint64_t>(1, std::strtoull(argv[++i], nullptr, 10));
+    } else {
+      usage(("unexpected argument " + arg).c_str());
+    }
+  }
+  const std::vector<Input> table = makeTable();
+  const double detector = medianOfRuns(runs, [&] { return detectorNs(table, steps); });
+  std::printf("collision detector:   %8.1f ns/sample\n", detector);
+  const double modes = medianOfRuns(runs, [&] { return modesNs(table, steps); });
+  std::printf("flight modes:         %8.1f ns/step\n", modes);
+  const double controller = medianOfRuns(runs, [&] { return controllerNs(table, steps); });
+  std::printf("controller (RECOVERY):%8.1f ns/step\n", controller);
+  const double total = detector + modes + controller;
+  std::printf("one control step:     %8.1f ns\n", total);
+  if (!record) {
+    return EXIT_SUCCESS;
+  }
+  if (const char* why = qrecover::bench::unrepresentativeBuild()) {
+    std::fprintf(stderr, "not recorded: this is %s\n", why);
+    return EXIT_SUCCESS;
+  }
+  try {
+    auto results = qrecover::bench::ResultsFile::open(file);
+    auto rounded = [](double ns) { return std::round(ns * 10.0) / 10.0; };
+    results.record(kBenchmark, "detector_ns_per_sample", "ns", rounded(detector));
+    results.record(kBenchmark, "modes_ns_per_step", "ns", rounded(modes));
+    results.record(kBenchmark, "controller_ns_per_step", "ns", rounded(controller));
+    results.record(kBenchmark, "control_step_ns", "ns", rounded(total));
+    results.save();
+    std::printf("recorded in %s\n", results.path().c_str());
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "qrecover-control-bench: %s\n", error.what());
+    return EXIT_FAILURE;
+  }
+  return EXIT_SUCCESS;
+}
