@@ -8,7 +8,7 @@ namespace qrecover::emu {
 std::string emuUsage() {
   return "usage: qrecover-emu --config FILE [--scenario FILE] [--interface IF] [--duration S]\n"
          "                    [--truth FILE] [--no-imu] [--open-loop] [--log-status]\n"
-         "                    [--trace FILE]\n"
+         "                    [--hold S] [--trace FILE]\n"
          "                    [--resume-after-timeout]\n"
          "\n"
          "Emulates the vehicle for hardware-in-the-loop tests of qrecoverd: its four DroneCAN\n"
@@ -24,6 +24,10 @@ std::string emuUsage() {
          "  --no-imu          no spidev device (tests of the ESCs alone; needs no CUSE)\n"
          "  --open-loop       the motors hold the scenario's [run] command whatever the ESCs\n"
          "                    are told (a scripted hit without a controller)\n"
+         "  --hold S          a free scenario's vehicle is held still where it starts for S\n"
+         "                    seconds (the daemon calibrates, arms, streams its setpoint), then\n"
+         "                    released with the scenario's velocity; the run time counts from\n"
+         "                    the release\n"
          "  --interface IF    use IF instead of can.interface\n"
          "  --duration S      stop after S seconds (default: run until SIGINT/SIGTERM)\n"
          "  --log-status      print every ESC's state once a second\n"
@@ -55,7 +59,7 @@ ParsedOptions parseEmuOptions(const std::vector<std::string>& args) {
     } else if (arg == "--open-loop") {
       options.open_loop = true;
     } else if (arg == "--config" || arg == "--interface" || arg == "--duration" ||
-               arg == "--trace" || arg == "--scenario" || arg == "--truth") {
+               arg == "--trace" || arg == "--scenario" || arg == "--truth" || arg == "--hold") {
       if (!has_value) {
         return {std::nullopt, arg + " needs a value"};
       }
@@ -70,6 +74,13 @@ ParsedOptions parseEmuOptions(const std::vector<std::string>& args) {
         options.scenario_path = value;
       } else if (arg == "--truth") {
         options.truth_path = value;
+      } else if (arg == "--hold") {
+        char* end = nullptr;
+        options.hold_s = std::strtod(value.c_str(), &end);
+        if (end == value.c_str() || *end != '\0' || !std::isfinite(options.hold_s) ||
+            options.hold_s < 0.0) {
+          return {std::nullopt, "--hold " + value + " is not a number of seconds >= 0"};
+        }
       } else {
         char* end = nullptr;
         options.duration_s = std::strtod(value.c_str(), &end);

@@ -17,6 +17,7 @@ struct EmuOptions {
   std::string truth_path;             ///< --truth FILE: ground truth CSV at 1 kHz
   bool imu = true;                    ///< --no-imu: no CUSE spidev device (ESC-only tests)
   bool open_loop = false;             ///< --open-loop: motors hold the scenario's command
+  double hold_s = 0.0;                ///< --hold S: a free scenario held still for S, then released
   bool help = false;                  ///< --help
 };
 

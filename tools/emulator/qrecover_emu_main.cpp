@@ -96,7 +96,8 @@ void printState(const EmulatedEsc& esc) {
 
 struct LoopStats {
   std::uint64_t cycles = 0;
-  std::uint64_t late_cycles = 0;  // woke a whole period or more after the deadline
+  std::uint64_t late_cycles = 0;               // woke a whole period or more after the deadline
+  std::int64_t max_lateness_in_flight_ns = 0;  // after the release
   std::uint64_t resyncs = 0;
   std::int64_t max_lateness_ns = 0;
 };
@@ -269,7 +270,9 @@ int main(int argc, char** argv) {
 
   const std::int64_t start_ns = monotonicNs();
   qrecover::plant::ScenarioPlant plant(scenario, start_ns);
-  qrecover::emu::VehicleEmulator vehicle(plant, {.open_loop = options.open_loop}, start_ns);
+  const auto hold_ns = static_cast<std::int64_t>(options.hold_s * static_cast<double>(kNsPerS));
+  qrecover::emu::VehicleEmulator vehicle(
+      plant, {.open_loop = options.open_loop, .hold_until_ns = start_ns + hold_ns}, start_ns);
   std::mutex vehicle_mutex;
   qrecover::emu::LockedSpiBus imu_bus(vehicle.imuRegisters(), vehicle_mutex,
                                       [&vehicle] { vehicle.advanceTo(monotonicNs()); });
@@ -314,9 +317,9 @@ int main(int argc, char** argv) {
                             : !options.scenario_path.empty() ? scenario.duration_s
                                                              : 0.0;
   const std::int64_t stop_ns =
-      duration_s > 0.0
-          ? start_ns + static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS))
-          : INT64_MAX;
+      duration_s > 0.0 ? start_ns + hold_ns +
+                             static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS))
+                       : INT64_MAX;
   if (trace) {
     for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
       trace->write(bank.esc(i), start_ns, 0, "start");
@@ -378,6 +381,9 @@ int main(int argc, char** argv) {
     sleepUntil(deadline_ns);
     const std::int64_t lateness_ns = monotonicNs() - deadline_ns;
     loop.max_lateness_ns = std::max(loop.max_lateness_ns, lateness_ns);
+    if (deadline_ns >= start_ns + hold_ns) {
+      loop.max_lateness_in_flight_ns = std::max(loop.max_lateness_in_flight_ns, lateness_ns);
+    }
     if (lateness_ns >= kPeriodNs) {
       ++loop.late_cycles;
     }
@@ -391,6 +397,17 @@ int main(int argc, char** argv) {
     cuse->stop();  // no transfer may run into the plant from here on
   }
   printSummary(bank, transport->counters(), loop);
+  // The plant itself always advances to the true time (and to every SPI transfer's), but an
+  // emulator that fell behind picked up the ESC commands late and sent their telemetry late: the
+  // run's figures would not be the vehicle's. A test retries such a run.
+  constexpr std::int64_t kValidLatenessNs = 20'000'000;
+  if (loop.max_lateness_in_flight_ns > kValidLatenessNs) {
+    std::printf("qrecover-emu: run invalid: fell behind by %.1f ms after the release\n",
+                static_cast<double>(loop.max_lateness_in_flight_ns) / 1e6);
+  } else {
+    std::printf("qrecover-emu: run valid: at most %.1f ms behind after the release\n",
+                static_cast<double>(loop.max_lateness_in_flight_ns) / 1e6);
+  }
   printImuSummary(vehicle, cuse.get());
   return 0;
 }

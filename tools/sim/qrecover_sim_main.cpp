@@ -1,0 +1,97 @@
+// qrecover-sim: one collision experiment in process, on qrecoverd's own loop core flying the plant
+// (tools/sim/Experiment.hpp): the vehicle held while the daemon comes up and arms, then released
+// toward the wall of a scenario. Prints the mode timeline and the recovery figures.
+//
+//   qrecover-sim [--config FILE] [--baseline] [--after S] SCENARIO.toml
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "config/Config.hpp"
+#include "config/ConfigReport.hpp"
+#include "tools/sim/Experiment.hpp"
+
+namespace {
+
+int usage() {
+  std::fputs(
+      "usage: qrecover-sim [--config FILE] [--baseline] [--after S] SCENARIO.toml\n"
+      "\n"
+      "Flies one collision experiment in process on qrecoverd's loop core and the plant:\n"
+      "held still while the IMU comes up and the loop arms and streams a level setpoint at\n"
+      "hover thrust, then released with the scenario's velocity. Prints the recovery\n"
+      "automaton's transitions and the figures (time to the target set, peak tilt and rate,\n"
+      "altitude lost).\n"
+      "\n"
+      "  --config FILE  qrecoverd.toml (default: the embedded defaults)\n"
+      "  --baseline     recovery off: the normal controller alone, PX4-like limits\n"
+      "  --after S      seconds flown after the release (default 3)\n",
+      stderr);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  qrecover::sim::ExperimentSpec spec;
+  spec.config = qrecover::config::defaults();
+  std::string scenario_path;
+  bool baseline = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--baseline") {
+      baseline = true;
+    } else if (arg == "--config" && i + 1 < argc) {
+      const auto loaded = qrecover::config::loadFileOrReport(argv[++i], stderr, "qrecover-sim");
+      if (!loaded) {
+        return 1;
+      }
+      spec.config = *loaded;
+    } else if (arg == "--after" && i + 1 < argc) {
+      spec.after_s = std::strtod(argv[++i], nullptr);
+      if (!(spec.after_s > 0.0 && spec.after_s <= 60.0)) {
+        std::fprintf(stderr, "qrecover-sim: --after must be in (0, 60] s\n");
+        return 2;
+      }
+    } else if (!arg.empty() && arg[0] != '-' && scenario_path.empty()) {
+      scenario_path = arg;
+    } else {
+      return usage();
+    }
+  }
+  if (scenario_path.empty()) {
+    return usage();
+  }
+  try {
+    spec.scenario = qrecover::plant::loadScenario(scenario_path);
+  } catch (const qrecover::plant::ScenarioError& e) {
+    for (const std::string& message : e.messages()) {
+      std::fprintf(stderr, "qrecover-sim: %s\n", message.c_str());
+    }
+    return 1;
+  }
+  spec.config.recovery.enabled = !baseline;
+  const qrecover::sim::ExperimentResult r = qrecover::sim::runExperiment(spec);
+  std::printf("qrecover-sim: %s, %s: armed %s, wall hit %.3f s after the release\n",
+              scenario_path.c_str(), baseline ? "baseline" : "recovery strategy",
+              r.armed ? "yes" : "no", r.impact_s);
+  if (!r.impact) {
+    std::printf("qrecover-sim: the vehicle never reached the wall\n");
+    return 1;
+  }
+  std::printf("  detected %.1f ms after the first contact\n", r.detection_delay_s * 1e3);
+  for (const qrecover::sim::ModeStep& m : r.modes) {
+    std::printf("  %+7.3f s  -> %-9s (%s)\n", m.time_s, qrecover::control::toString(m.to),
+                qrecover::control::toString(m.cause));
+  }
+  std::printf(
+      "  recovered %s%s; peak tilt %.1f deg, peak rate %.0f deg/s, altitude lost %.2f m, crashed "
+      "%s, later wall contacts %d\n",
+      r.recovered ? "yes, in the target set " : "no",
+      r.recovered
+          ? (std::to_string(r.time_to_target_s).substr(0, 5) + " s after the impact").c_str()
+          : "",
+      r.peak_tilt_deg, r.peak_rate_deg_s, r.altitude_lost_m, r.crashed ? "yes" : "no",
+      r.wall_contacts);
+  return r.recovered ? 0 : 3;
+}
