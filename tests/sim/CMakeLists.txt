@@ -11,3 +11,11 @@ qrecover_add_gtest(paper_experiments_test
   LABELS unit)
 target_compile_definitions(paper_experiments_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+
+# Its own binary: it replaces the global operator new/delete and malloc/free.
+qrecover_add_gtest(closed_loop_alloc_test
+  SOURCES closed_loop_alloc_test.cpp
+  LIBS qrecover_sim qrecover_alloc_counter
+  LABELS unit)
+target_compile_definitions(closed_loop_alloc_test PRIVATE
+  QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
