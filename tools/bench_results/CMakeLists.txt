@@ -8,6 +8,7 @@ add_library(qrecover_bench_results STATIC
   BuildPaths.cpp
   GitRevision.cpp
   MachineInfo.cpp
+  OtherWorkMeter.cpp
   ResultsFile.cpp
   ResultsJson.cpp
   ResultsTable.cpp

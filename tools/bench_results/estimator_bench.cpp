@@ -33,6 +33,7 @@
 #include "estimation/ImuMounting.hpp"
 #include "tools/bench_results/BenchSupport.hpp"
 #include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/OtherWorkMeter.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 
 namespace {
@@ -139,56 +140,6 @@ double toBodyNsPerSample(const std::vector<RawSample>& table, std::uint64_t samp
   return seconds(elapsed) * 1e9 / static_cast<double>(samples);
 }
 
-// Other work on the machine steals the CPU this runs on, which shows in the figures. CPU time
-// the whole machine used during the run minus what this process used is what others took; say
-// so when it is noticeable rather than let the figures pass as representative.
-class OtherWorkMeter {
- public:
-  OtherWorkMeter() : machineStart_(machineBusySeconds()), selfStart_(selfSeconds()) {}
-
-  // Warns when others used more than 5% of one CPU over the run.
-  void report(double wallSeconds) const {
-    const double others = (machineBusySeconds() - machineStart_) - (selfSeconds() - selfStart_);
-    if (machineStart_ >= 0.0 && others > 0.05 * wallSeconds) {
-      std::fprintf(stderr,
-                   "warning: other processes used %.1f CPU-s during this %.1f s run; the "
-                   "figures may be high and noisy\n",
-                   others, wallSeconds);
-    }
-  }
-
- private:
-  // Non-idle time of all CPUs from the first line of /proc/stat; -1 if unknown.
-  static double machineBusySeconds() {
-    unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
-                       steal = 0;
-    FILE* file = std::fopen("/proc/stat", "r");
-    if (file == nullptr) {
-      return -1.0;
-    }
-    const int fields = std::fscanf(file, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &user,
-                                   &nice, &system, &idle, &iowait, &irq, &softirq, &steal);
-    std::fclose(file);
-    if (fields != 8) {
-      return -1.0;
-    }
-    const auto ticks = static_cast<double>(user + nice + system + irq + softirq + steal);
-    return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
-  }
-
-  static double selfSeconds() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    auto toSeconds = [](const timeval& t) {
-      return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
-    };
-    return toSeconds(usage.ru_utime) + toSeconds(usage.ru_stime);
-  }
-
-  double machineStart_;
-  double selfStart_;
-};
-
 [[noreturn]] void usage(const char* error) {
   std::fprintf(stderr,
                "qrecover-estimator-bench: %s\n"
@@ -235,7 +186,7 @@ int main(int argc, char** argv) {
   const Options options = parse(argc, argv);
   const std::vector<RawSample> raw = makeRawTable();
   const std::vector<ImuSample> body = makeBodyTable(raw);
-  const OtherWorkMeter otherWork;
+  const qrecover::bench::OtherWorkMeter otherWork;
   const auto runStart = Clock::now();
 
   const double fusedNs =

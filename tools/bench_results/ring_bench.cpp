@@ -33,7 +33,9 @@
 #include <vector>
 
 #include "daemon/rt/SpscRing.hpp"
+#include "tools/bench_results/BenchSupport.hpp"
 #include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/OtherWorkMeter.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 
 namespace {
@@ -57,23 +59,6 @@ struct Options {
   std::uint64_t pairs = 20'000'000;
   std::uint64_t records = 10'000'000;
 };
-
-// Figures from a debug or sanitizer build would mislead whoever reads the
-// results file, so such a build prints them but does not record them.
-const char* unrepresentativeBuild() {
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-  return "a sanitizer build";
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
-  return "a sanitizer build";
-#endif
-#endif
-#ifndef __OPTIMIZE__
-  return "an unoptimised build (configure with -DCMAKE_BUILD_TYPE=Release)";
-#else
-  return nullptr;
-#endif
-}
 
 // Keeps the compiler from discarding a value it could prove unused.
 template <class T>
@@ -221,57 +206,6 @@ double medianOfRuns(int runs, F&& run) {
   return median(values);
 }
 
-// Other work on the machine steals the CPUs the two threads spin on, which
-// shows in the figures. CPU time the whole machine used during the run minus
-// what this process used is what others took; say so when it is noticeable
-// rather than let the figures pass as representative.
-class OtherWorkMeter {
- public:
-  OtherWorkMeter() : machineStart_(machineBusySeconds()), selfStart_(selfSeconds()) {}
-
-  // Warns when others used more than 5% of one CPU over the run.
-  void report(double wallSeconds) const {
-    const double others = (machineBusySeconds() - machineStart_) - (selfSeconds() - selfStart_);
-    if (machineStart_ >= 0.0 && others > 0.05 * wallSeconds) {
-      std::fprintf(stderr,
-                   "warning: other processes used %.1f CPU-s during this %.1f s run; the "
-                   "figures are low and noisy\n",
-                   others, wallSeconds);
-    }
-  }
-
- private:
-  // Non-idle time of all CPUs from the first line of /proc/stat; -1 if unknown.
-  static double machineBusySeconds() {
-    unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
-                       steal = 0;
-    FILE* file = std::fopen("/proc/stat", "r");
-    if (file == nullptr) {
-      return -1.0;
-    }
-    const int fields = std::fscanf(file, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &user,
-                                   &nice, &system, &idle, &iowait, &irq, &softirq, &steal);
-    std::fclose(file);
-    if (fields != 8) {
-      return -1.0;
-    }
-    const auto ticks = static_cast<double>(user + nice + system + irq + softirq + steal);
-    return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
-  }
-
-  static double selfSeconds() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    auto toSeconds = [](const timeval& t) {
-      return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
-    };
-    return toSeconds(usage.ru_utime) + toSeconds(usage.ru_stime);
-  }
-
-  double machineStart_;
-  double selfStart_;
-};
-
 [[noreturn]] void usage(const char* error) {
   std::fprintf(stderr,
                "qrecover-ring-bench: %s\n"
@@ -319,7 +253,7 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const Options options = parse(argc, argv);
   const auto cpus = twoCpus();
-  const OtherWorkMeter otherWork;
+  const qrecover::bench::OtherWorkMeter otherWork;
   const auto runStart = Clock::now();
 
   const double pairNs = medianOfRuns(options.runs, [&] { return pushPopPairNs(options.pairs); });
@@ -339,7 +273,7 @@ int main(int argc, char** argv) {
   if (!options.record) {
     return EXIT_SUCCESS;
   }
-  if (const char* why = unrepresentativeBuild()) {
+  if (const char* why = qrecover::bench::unrepresentativeBuild()) {
     std::fprintf(stderr, "not recorded: this is %s\n", why);
     return EXIT_SUCCESS;
   }

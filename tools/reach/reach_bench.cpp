@@ -23,7 +23,9 @@
 #include <thread>
 #include <vector>
 
+#include "tools/bench_results/BenchSupport.hpp"
 #include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/OtherWorkMeter.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 #include "tools/reach/Problems.hpp"
 #include "tools/reach/Solver.hpp"
@@ -38,69 +40,6 @@ struct Options {
   bool record = true;
   int runs = 5;
   std::size_t threads = std::max(1U, std::thread::hardware_concurrency());
-};
-
-// Figures from a debug or sanitizer build would mislead whoever reads the results file, so
-// such a build prints them but does not record them.
-const char* unrepresentativeBuild() {
-#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
-  return "a sanitizer build";
-#elif defined(__has_feature)
-#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
-  return "a sanitizer build";
-#endif
-#endif
-#ifndef __OPTIMIZE__
-  return "an unoptimised build (configure with -DCMAKE_BUILD_TYPE=Release)";
-#else
-  return nullptr;
-#endif
-}
-
-double cpuSeconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  auto toSeconds = [](const timeval& t) {
-    return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6;
-  };
-  return toSeconds(usage.ru_utime) + toSeconds(usage.ru_stime);
-}
-
-// Other work on the machine steals the two CPUs, which shows in the figures. CPU time the whole
-// machine used during a measurement minus what this process used is what others took.
-class OtherWorkMeter {
- public:
-  OtherWorkMeter() : machineStart_(machineBusySeconds()), selfStart_(cpuSeconds()) {}
-
-  /// CPU-seconds others used since construction (negative if unknown).
-  [[nodiscard]] double others() const {
-    if (machineStart_ < 0.0) {
-      return -1.0;
-    }
-    return (machineBusySeconds() - machineStart_) - (cpuSeconds() - selfStart_);
-  }
-
- private:
-  // Non-idle time of all CPUs from the first line of /proc/stat; -1 if unknown.
-  static double machineBusySeconds() {
-    unsigned long long user = 0, nice = 0, system = 0, idle = 0, iowait = 0, irq = 0, softirq = 0,
-                       steal = 0;
-    FILE* file = std::fopen("/proc/stat", "r");
-    if (file == nullptr) {
-      return -1.0;
-    }
-    const int fields = std::fscanf(file, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &user,
-                                   &nice, &system, &idle, &iowait, &irq, &softirq, &steal);
-    std::fclose(file);
-    if (fields != 8) {
-      return -1.0;
-    }
-    const auto ticks = static_cast<double>(user + nice + system + irq + softirq + steal);
-    return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
-  }
-
-  double machineStart_;
-  double selfStart_;
 };
 
 struct Figures {
@@ -122,12 +61,12 @@ Figures measure(const char* benchmark, double reference, const Options& options,
   for (int run = 0; run <= options.runs; ++run) {
     ProblemSetup<float> setup = make();
     setup.options.threads = options.threads;
-    const double cpuStart = cpuSeconds();
-    const OtherWorkMeter otherWork;
+    const double cpuStart = qrecover::bench::processCpuSeconds();
+    const qrecover::bench::OtherWorkMeter otherWork;
     const auto start = Clock::now();
     const Solution<float> solution = solve(setup.problem, setup.options);
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    const double used = cpuSeconds() - cpuStart;
+    const double used = qrecover::bench::processCpuSeconds() - cpuStart;
     const double others = otherWork.others();
     // /proc/stat counts in 10 ms ticks: below 20 ms the difference is rounding.
     if (others > std::max(0.05 * seconds, 0.02)) {
@@ -217,7 +156,7 @@ int main(int argc, char** argv) {
   if (!options.record) {
     return EXIT_SUCCESS;
   }
-  if (const char* why = unrepresentativeBuild()) {
+  if (const char* why = qrecover::bench::unrepresentativeBuild()) {
     std::fprintf(stderr, "not recorded: this is %s\n", why);
     return EXIT_SUCCESS;
   }
