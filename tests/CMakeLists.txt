@@ -22,3 +22,4 @@ add_subdirectory(reach)
 # The code is formatted as .clang-format says.
 add_test(NAME clang_format COMMAND ${CMAKE_SOURCE_DIR}/tools/check-format)
 set_tests_properties(clang_format PROPERTIES LABELS unit)
+add_subdirectory(montecarlo)

@@ -1,0 +1,236 @@
+// qrecover-montecarlo: the collision-recovery envelope (issue 5). Draws `--runs` wall hits
+// (Envelope.hpp: speed 0.5-3 m/s, incidence 0-45 deg, hit height, heading, and the dispersed
+// contact, inertia, motor and IMU-clock physics), flies each on the loop core and the plant with
+// the recovery strategy and with the PX4-like baseline, plus `--no-collision-runs` free-air
+// flights for the detector's false-alarm rate, and prints the table per strategy and speed band.
+// Records the figures in bench/results.json (benchmark "monte_carlo_envelope") from optimised
+// builds only.
+//
+//   qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] [--threads N]
+//                       [--markdown FILE] [--csv FILE] [--file RESULTS] [--no-record]
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <string>
+
+#include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/ResultsFile.hpp"
+#include "tools/montecarlo/Summary.hpp"
+#include "tools/montecarlo/Sweep.hpp"
+
+namespace {
+
+using qrecover::montecarlo::EnvelopeSummary;
+using qrecover::montecarlo::StrategyStats;
+using qrecover::montecarlo::SweepResult;
+using qrecover::montecarlo::SweepSpec;
+
+constexpr const char* kBenchmark = "monte_carlo_envelope";
+
+struct Options {
+  SweepSpec sweep;
+  std::string markdown;
+  std::string csv;
+  std::string file = qrecover::bench::defaultResultsPath().string();
+  bool record = true;
+};
+
+// Figures from a debug or sanitizer build are not recorded (bench/README.md): they would not
+// differ here, but the wall time would, and the rule is the file's.
+const char* unrepresentativeBuild() {
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  return "a sanitizer build";
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+  return "a sanitizer build";
+#endif
+#endif
+#ifndef __OPTIMIZE__
+  return "an unoptimised build (configure with -DCMAKE_BUILD_TYPE=Release)";
+#else
+  return nullptr;
+#endif
+}
+
+[[noreturn]] void usage(const char* error) {
+  std::fprintf(stderr,
+               "qrecover-montecarlo: %s\n"
+               "usage: qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] "
+               "[--threads N] [--markdown FILE] [--csv FILE] [--file RESULTS] [--no-record]\n",
+               error);
+  std::exit(2);
+}
+
+std::uint64_t number(const char* text, bool allow_zero) {
+  char* end = nullptr;
+  const unsigned long long value = std::strtoull(text, &end, 10);
+  if (end == text || *end != '\0' || (!allow_zero && value == 0)) {
+    usage("a count must be a non-negative integer (threads and runs: positive)");
+  }
+  return value;
+}
+
+Options parse(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (arg == "--no-record") {
+      options.record = false;
+    } else if (arg == "--runs" && has_value) {
+      options.sweep.runs = number(argv[++i], false);
+    } else if (arg == "--no-collision-runs" && has_value) {
+      options.sweep.free_air_runs = number(argv[++i], true);
+    } else if (arg == "--seed" && has_value) {
+      options.sweep.seed = number(argv[++i], true);
+    } else if (arg == "--threads" && has_value) {
+      options.sweep.threads =
+          static_cast<unsigned>(std::min<std::uint64_t>(number(argv[++i], false), 256));
+    } else if (arg == "--markdown" && has_value) {
+      options.markdown = argv[++i];
+    } else if (arg == "--csv" && has_value) {
+      options.csv = argv[++i];
+    } else if (arg == "--file" && has_value) {
+      options.file = argv[++i];
+    } else {
+      usage(("unexpected argument " + arg).c_str());
+    }
+  }
+  return options;
+}
+
+bool writeFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  out.close();
+  if (!out) {
+    std::fprintf(stderr, "qrecover-montecarlo: cannot write %s\n", path.c_str());
+    return false;
+  }
+  return true;
+}
+
+// One line per collision sample: its draw and both outcomes (for looking into who wins where).
+std::string csvOf(const SweepResult& sweep) {
+  std::string text =
+      "index,speed_m_s,incidence_deg,rotor_plane_z_m,yaw_deg,lead_s,k_n_m,e,mu,jxx_scale,"
+      "jyy_scale,jzz_scale,tau_up_scale,tau_down_scale,odr_ppm,"
+      "rec_impact_s,rec_recovered,rec_crashed,rec_t_s,rec_alt_lost_m,rec_peak_tilt_deg,rec_peak_"
+      "rate_deg_s,"
+      "rec_detection_ms,rec_modes,"
+      "base_recovered,base_crashed,base_t_s,base_alt_lost_m,base_peak_tilt_deg,"
+      "base_peak_rate_deg_s\n";
+  char line[1024];
+  for (const auto& r : sweep.collisions) {
+    const auto& s = r.sample;
+    std::snprintf(line, sizeof line,
+                  "%llu,%.4f,%.3f,%.4f,%.2f,%.4f,%.0f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,"
+                  "%.4f,%d,%d,%.4f,%.4f,%.1f,%.0f,%.2f,%s,%d,%d,%.4f,%.4f,%.1f,%.0f\n",
+                  static_cast<unsigned long long>(s.index), s.speed_m_s, s.incidence_deg,
+                  s.rotor_plane_z_m, s.yaw_deg, s.lead_s, s.stiffness_n_m, s.restitution,
+                  s.friction, s.inertia_scale[0], s.inertia_scale[1], s.inertia_scale[2],
+                  s.tau_up_scale, s.tau_down_scale, s.imu_odr_error_ppm, r.recovery.impact_s,
+                  r.recovery.recovered, r.recovery.crashed, r.recovery.time_to_target_s,
+                  r.recovery.altitude_lost_m, r.recovery.peak_tilt_deg, r.recovery.peak_rate_deg_s,
+                  r.recovery.detection_delay_s * 1e3, r.recovery.modes.c_str(),
+                  r.baseline.recovered, r.baseline.crashed, r.baseline.time_to_target_s,
+                  r.baseline.altitude_lost_m, r.baseline.peak_tilt_deg, r.baseline.peak_rate_deg_s);
+    text += line;
+  }
+  return text;
+}
+
+void recordStrategy(qrecover::bench::ResultsFile& results, const std::string& prefix,
+                    const StrategyStats& s) {
+  const auto round3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  const auto percent = [](double v) { return std::round(v * 1000.0) / 10.0; };
+  results.record(kBenchmark, prefix + "_success_rate", "%", percent(s.success_rate));
+  results.record(kBenchmark, prefix + "_crash_rate", "%", percent(s.crash_rate));
+  results.record(kBenchmark, prefix + "_t50_s", "s", round3(s.time_median_s));
+  results.record(kBenchmark, prefix + "_t95_s", "s", round3(s.time_p95_s));
+  results.record(kBenchmark, prefix + "_altitude_lost_median_m", "m",
+                 round3(s.altitude_lost_median_m));
+  results.record(kBenchmark, prefix + "_altitude_lost_p95_m", "m", round3(s.altitude_lost_p95_m));
+}
+
+void record(const Options& options, const EnvelopeSummary& summary, double wall_s) {
+  auto results = qrecover::bench::ResultsFile::open(options.file);
+  const auto percent = [](double v) { return std::round(v * 1000.0) / 10.0; };
+  recordStrategy(results, "recovery", summary.rows[0].recovery);
+  recordStrategy(results, "baseline", summary.rows[0].baseline);
+  // The speed bands and the issue's claim (<= 2 m/s, <= 30 deg), success rates only.
+  const char* band_names[] = {"", "le1ms", "1to2ms", "2to3ms", "le2ms_le30deg"};
+  for (std::size_t i = 1; i < summary.rows.size() && i < 5; ++i) {
+    const std::string band = band_names[i];
+    results.record(kBenchmark, "recovery_success_rate_" + band, "%",
+                   percent(summary.rows[i].recovery.success_rate));
+    results.record(kBenchmark, "baseline_success_rate_" + band, "%",
+                   percent(summary.rows[i].baseline.success_rate));
+  }
+  results.record(kBenchmark, "false_alarm_rate", "%", percent(summary.free_air.false_alarm_rate));
+  results.record(kBenchmark, "runs", "runs", static_cast<double>(options.sweep.runs));
+  results.record(kBenchmark, "no_collision_runs", "runs",
+                 static_cast<double>(options.sweep.free_air_runs));
+  results.record(kBenchmark, "wall_time_s", "s", std::round(wall_s * 10.0) / 10.0);
+  results.record(kBenchmark, "threads", "threads", static_cast<double>(options.sweep.threads));
+  results.save();
+  std::printf("recorded in %s (revision %s)\n", results.path().c_str(),
+              results.context().gitRevision.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  Options options = parse(argc, argv);
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  std::size_t next_report = 0;
+  options.sweep.progress = [&next_report, terminal](std::size_t done, std::size_t total) {
+    if (terminal && done * 100 >= next_report * total) {
+      std::fprintf(stderr, "\r%zu/%zu runs", done, total);
+      next_report = done * 100 / total + 1;
+    }
+  };
+  std::printf(
+      "qrecover-montecarlo: %zu wall hits x {recovery, baseline} + %zu free-air runs, "
+      "seed %llu, %u threads\n",
+      options.sweep.runs, options.sweep.free_air_runs,
+      static_cast<unsigned long long>(options.sweep.seed), options.sweep.threads);
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const SweepResult sweep = qrecover::montecarlo::runSweep(options.sweep);
+    const double wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (terminal) {
+      std::fprintf(stderr, "\n");
+    }
+    const EnvelopeSummary summary = qrecover::montecarlo::summarise(sweep);
+    std::printf("%s", qrecover::montecarlo::formatText(summary).c_str());
+    std::printf("wall time %.1f s\n", wall_s);
+    bool ok = true;
+    if (!options.markdown.empty()) {
+      ok = writeFile(options.markdown, qrecover::montecarlo::formatMarkdown(summary)) && ok;
+    }
+    if (!options.csv.empty()) {
+      ok = writeFile(options.csv, csvOf(sweep)) && ok;
+    }
+    if (options.record) {
+      if (const char* why = unrepresentativeBuild()) {
+        std::fprintf(stderr, "not recorded: this is %s\n", why);
+      } else {
+        record(options, summary, wall_s);
+      }
+    }
+    return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "qrecover-montecarlo: %s\n", error.what());
+    return EXIT_FAILURE;
+  }
+}
