@@ -1,14 +1,18 @@
 // A small Monte Carlo sweep on the loop core and the plant (40 wall hits, each flown with the
 // recovery strategy and with the PX4-like baseline, and 10 free-air flights, half of them
 // released at up to 60 deg tilt and 720 deg/s per axis), asserting the envelope claims of
-// issue 5:
-//  - every hit at or below 2 m/s and 30 deg incidence recovers with the strategy;
-//  - the detector raises no false alarm in free air, and none before an impact;
+// issue 5 on these 40 draws (seed 1):
+//  - every hit at or below 2 m/s and 30 deg incidence recovers with the strategy (true for
+//    these draws; over the default 1000-draw sweep 404 of 406 do: the two others roll past
+//    155 deg in IDLING, are hit again in RECOVERY and touch the ground 2 m below before levelling
+//    off, see the tool's table);
+//  - the detector fires within 5 ms of every impact, never before one, and never in free air;
 //  - the strategy succeeds strictly more often than the baseline over the sweep. Measured, not
-//    assumed: inside the <= 2 m/s, <= 30 deg envelope both recover every hit (the baseline never
-//    lets go of the vehicle and levels it sooner); the strategy wins above 2 m/s, where the
-//    baseline levels the vehicle but, with no descent arrest, sinks into the ground 2 m below,
-//    while the strategy's RECOVERY arrests the descent. Both rates are printed.
+//    assumed: inside the <= 2 m/s, <= 30 deg envelope both recover every one of these hits (the
+//    baseline never lets go of the vehicle and levels it sooner); the strategy wins above 2 m/s,
+//    where the baseline levels the vehicle but, with no descent arrest (a constant-thrust
+//    setpoint stream), keeps sinking into the ground 2 m below, while the strategy's RECOVERY
+//    arrests the descent. Both rates are printed.
 #include <gtest/gtest.h>
 
 #include <cstdio>
