@@ -267,11 +267,14 @@ std::string describeType(const KeySpec& spec) {
 }
 
 std::string describeAllowedScalar(const KeySpec& spec) {
+  // Appended piece by piece: GCC 12 at -O3 sees a false overlap (-Wrestrict) in the
+  // operator+ chain.
   std::string text = describeAllowed(spec.allowed);
   if (!spec.unit.empty()) {
-    text += " " + std::string(spec.unit);
+    text.append(" ").append(spec.unit);
   }
-  return text + " (" + std::string(typeName(spec.type())) + ")";
+  text.append(" (").append(typeName(spec.type())).append(")");
+  return text;
 }
 
 std::string describeAllowedFull(const KeySpec& spec) {
