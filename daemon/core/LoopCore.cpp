@@ -115,6 +115,7 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& 
 
 void LoopCore::step() noexcept {
   const std::int64_t now_ns = clock_.nowNs();
+  cycle_start_ns_ = now_ns;
   reportShell(now_ns);
   readImu(now_ns);
   drainCommands();
@@ -404,6 +405,9 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
 
 void LoopCore::sendRawCommand() noexcept {
   const can::SendResult result = esc_.sendRawCommand(motor_command_);
+  // A second clock read (vDSO): how long after the cycle's start the RawCommand left, which the
+  // shell reports and the HIL tests use to judge the schedule from the bus's timestamps.
+  last_send_offset_ns_ = clock_.nowNs() - cycle_start_ns_;
   if (result != can::SendResult::kSent) {
     return;  // a zero that did not reach the bus does not count as seen
   }

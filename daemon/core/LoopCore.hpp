@@ -124,6 +124,9 @@ class LoopCore {
     return motor_command_;
   }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_; }
+  /// From the last cycle's start to its RawCommand's send [ns] (its IMU read and control come
+  /// first).
+  [[nodiscard]] std::int64_t lastSendOffsetNs() const noexcept { return last_send_offset_ns_; }
   [[nodiscard]] const ImuView& imu() const noexcept { return imu_.view(); }
   [[nodiscard]] control::FlightMode mode() const noexcept { return modes_.mode(); }
   [[nodiscard]] const control::ControlOutput& lastControl() const noexcept { return control_; }
@@ -188,6 +191,8 @@ class LoopCore {
   bool imu_lost_ = false;  // this cycle's update took the IMU from kReady to not ready
 
   std::uint64_t cycle_ = 0;
+  std::int64_t cycle_start_ns_ = 0;
+  std::int64_t last_send_offset_ns_ = 0;
   std::uint64_t late_wakeups_ = 0;
   std::uint64_t missed_periods_ = 0;
   std::uint64_t missed_periods_reported_ = 0;

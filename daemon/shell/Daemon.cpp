@@ -177,7 +177,8 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
                  " before the last cycle), records dropped " +
                  std::to_string(records.overflowCount()) + ", first deadline " +
                  std::to_string(loop.counters().first_deadline_ns) + " ns, lateness last " +
-                 std::to_string(loop.counters().last_lateness_ns) + " ns, max " +
+                 std::to_string(loop.counters().last_lateness_ns) + " ns, send offset last " +
+                 std::to_string(core.lastSendOffsetNs()) + " ns, max " +
                  std::to_string(loop.counters().max_lateness_ns) + " ns");
   return loop_status.load();
 }

@@ -44,7 +44,7 @@ constexpr std::uint16_t kNodeStatus = qrecover::dronecan::NodeStatus::kDataTypeI
 
 struct DaemonCounters {
   std::uint64_t cycles = 0, late = 0, missed = 0, missed_before_last = 0;
-  std::int64_t first_deadline_ns = 0, last_lateness_ns = 0;
+  std::int64_t first_deadline_ns = 0, last_lateness_ns = 0, last_send_offset_ns = 0;
 };
 
 // The daemon's closing line: "stopped after N cycles: late wake-ups L, missed periods M, ..."
@@ -60,10 +60,12 @@ DaemonCounters parseCounters(const std::string& log) {
     c.missed = std::stoull(m[3]);
     c.missed_before_last = std::stoull(m[4]);
   }
-  const std::regex schedule("first deadline ([0-9]+) ns, lateness last (-?[0-9]+) ns");
+  const std::regex schedule(
+      "first deadline ([0-9]+) ns, lateness last (-?[0-9]+) ns, send offset last (-?[0-9]+) ns");
   if (std::regex_search(log, m, schedule)) {
     c.first_deadline_ns = std::stoll(m[1]);
     c.last_lateness_ns = std::stoll(m[2]);
+    c.last_send_offset_ns = std::stoll(m[3]);
   }
   return c;
 }
@@ -221,11 +223,11 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
 
   // One RawCommand per cycle, plus the one zero command of the shutdown.
   EXPECT_EQ(raw.size(), counters.cycles + 1);
-  // The last cycle's command went out (cycles - 1 + the periods missed before
-  // it) periods plus
-  // that cycle's lateness after the first deadline, within two periods (the
-  // time from wake-up to send). The capture's kernel timestamps are the
-  // judge; the first frame is not used as the origin because in the VM the
+  // The last cycle's command went out (cycles - 1 + the periods missed before it) periods plus
+  // that cycle's lateness plus its send offset (the IMU read and the control before the send,
+  // milliseconds through CUSE in the VM) after the first deadline, within two periods (the time
+  // from wake-up to the cycle's clock read, and the kernel's stamping). The capture's kernel
+  // timestamps are the judge; the first frame is not used as the origin because in the VM the
   // first cycle runs cold code (TCG translates it) and sends late.
   ASSERT_GE(raw.size(), 3U);
   ASSERT_GT(counters.first_deadline_ns, 0) << daemon_->output();
@@ -233,7 +235,7 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   const std::int64_t span_ns = raw[raw.size() - 2].timestamp_ns - counters.first_deadline_ns;
   const std::int64_t expected_ns =
       static_cast<std::int64_t>(counters.cycles - 1 + counters.missed_before_last) * kPeriodNs +
-      counters.last_lateness_ns;
+      counters.last_lateness_ns + counters.last_send_offset_ns;
   EXPECT_NEAR(static_cast<double>(span_ns), static_cast<double>(expected_ns), 2.0 * kPeriodNs)
       << "cycles " << counters.cycles << " missed " << counters.missed_before_last
       << "; first intervals [us]:" << [&] {
