@@ -9,6 +9,7 @@
 
 #include "config/Config.hpp"
 #include "tools/sim/ClosedLoopSim.hpp"
+#include "tools/sim/Experiment.hpp"
 
 namespace qrecover::sim {
 namespace {
@@ -36,12 +37,8 @@ struct Outcome {
 template <class RollAt>
 Outcome fly(const plant::Scenario& scenario, RollAt roll_at, double seconds) {
   Outcome out;
-  config::Config config = config::defaults();
-  for (int i = 0; i < 3; ++i) {  // calibrated as on the bench (the plant's default sensor)
-    const auto k = static_cast<std::size_t>(i);
-    config.imu.accel_offset_m_s2[k] = scenario.imu.accel_bias_m_s2[i];
-    config.imu.accel_scale[k] = 1.0 / (1.0 + scenario.imu.accel_scale_error[i]);
-  }
+  // Calibrated as on the bench (the plant's default sensor).
+  const config::Config config = calibratedFor(config::defaults(), scenario);
   ClosedLoopSim sim(
       config, scenario,
       [&out](const daemon::Record& r) {
@@ -79,9 +76,7 @@ Outcome fly(const plant::Scenario& scenario, RollAt roll_at, double seconds) {
           std::max(out.peak_rate_deg_s, sim.quadrotor().state().rate_rad_s.norm() / kDeg);
     }
   }
-  const Eigen::Vector3d down =
-      sim.quadrotor().state().q_world_from_body.conjugate() * Eigen::Vector3d::UnitZ();
-  out.final_tilt_deg = std::atan2(down.head<2>().norm(), down.z()) / kDeg;
+  out.final_tilt_deg = tiltDeg(sim.quadrotor().state().q_world_from_body);
   EXPECT_EQ(sim.core().state(), daemon::VehicleState::kArmed);
   return out;
 }

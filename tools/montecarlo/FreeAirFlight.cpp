@@ -6,27 +6,14 @@
 #include "tools/sim/ClosedLoopSim.hpp"
 
 namespace qrecover::montecarlo {
+using sim::tiltDeg;
+
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kGravity = 9.80665;
 
-double tiltDeg(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d down = q.conjugate() * Eigen::Vector3d::UnitZ();
-  return std::atan2(down.head<2>().norm(), down.z()) * kRadToDeg;
-}
-
 }  // namespace
-
-config::Config calibratedFor(config::Config config, const plant::Scenario& scenario) {
-  // f_cal = scale (f_raw - offset) undoes f_raw = (1 + scale_error) f + bias to first order.
-  for (int i = 0; i < 3; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    config.imu.accel_offset_m_s2[k] = scenario.imu.accel_bias_m_s2[i];
-    config.imu.accel_scale[k] = 1.0 / (1.0 + scenario.imu.accel_scale_error[i]);
-  }
-  return config;
-}
 
 FreeAirResult runFreeAir(const FreeAirSpec& spec) {
   FreeAirResult result;

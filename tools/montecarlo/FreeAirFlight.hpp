@@ -7,6 +7,7 @@
 // keeps its own loop; the arming and the setpoint stream are the experiment's.
 #include "config/Config.hpp"
 #include "tools/plant/Scenario.hpp"
+#include "tools/sim/Experiment.hpp"
 
 namespace qrecover::montecarlo {
 
@@ -30,8 +31,6 @@ struct FreeAirResult {
 
 FreeAirResult runFreeAir(const FreeAirSpec& spec);
 
-/// The config's accelerometer calibration set to the scenario's sensor errors, as a bench
-/// calibration would leave it (what ExperimentSpec::calibrate_accelerometer does).
-config::Config calibratedFor(config::Config config, const plant::Scenario& scenario);
+using sim::calibratedFor;
 
 }  // namespace qrecover::montecarlo

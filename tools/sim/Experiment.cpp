@@ -11,12 +11,12 @@ namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kGravity = 9.80665;
 
+}  // namespace
+
 double tiltDeg(const Eigen::Quaterniond& q) {
   const Eigen::Vector3d down = q.conjugate() * Eigen::Vector3d::UnitZ();
   return std::atan2(down.head<2>().norm(), down.z()) * kRadToDeg;
 }
-
-}  // namespace
 
 std::string ExperimentResult::modeSequence() const {
   std::string text = control::toString(control::FlightMode::kNormal);

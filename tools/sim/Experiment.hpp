@@ -54,4 +54,11 @@ struct ExperimentResult {
 
 ExperimentResult runExperiment(const ExperimentSpec& spec);
 
+/// The config's accelerometer calibration set to the scenario's sensor errors, as a bench
+/// calibration would leave it (what ExperimentSpec::calibrate_accelerometer does).
+config::Config calibratedFor(config::Config config, const plant::Scenario& scenario);
+
+/// The angle between the body's z axis and the world's down [deg], in [0, 180].
+double tiltDeg(const Eigen::Quaterniond& q_world_from_body);
+
 }  // namespace qrecover::sim
