@@ -76,8 +76,9 @@ void ImuPipeline::update(std::int64_t now_ns, OutputSink& sink) noexcept {
     status = ImuStatus::kCalibrating;
   }
   setStatus(status, now_ns, sink);
-  reportFaults(now_ns, sink);
-  refreshView(count);
+  const FaultCounts counts = faultCounts();
+  reportFaults(counts, now_ns, sink);
+  refreshView(counts, count);
 }
 
 void ImuPipeline::take(const spi::Icm42688Sample& raw) noexcept {
@@ -123,8 +124,8 @@ ImuPipeline::FaultCounts ImuPipeline::faultCounts() const noexcept {
           fault_resets};
 }
 
-void ImuPipeline::reportFaults(std::int64_t now_ns, OutputSink& sink) noexcept {
-  const FaultCounts counts = faultCounts();
+void ImuPipeline::reportFaults(const FaultCounts& counts, std::int64_t now_ns,
+                               OutputSink& sink) noexcept {
   for (std::size_t kind = 0; kind < kFaultKinds; ++kind) {
     const bool due =
         reported_at_ns_[kind] == 0 || now_ns - reported_at_ns_[kind] >= kFaultReportPeriodNs;
@@ -139,8 +140,7 @@ void ImuPipeline::reportFaults(std::int64_t now_ns, OutputSink& sink) noexcept {
   }
 }
 
-void ImuPipeline::refreshView(std::size_t samples) noexcept {
-  const FaultCounts counts = faultCounts();
+void ImuPipeline::refreshView(const FaultCounts& counts, std::size_t samples) noexcept {
   std::uint64_t errors = 0;
   for (std::size_t kind = 0; kind < kFaultKinds; ++kind) {
     const Reason reason = kFaultReasons[kind];

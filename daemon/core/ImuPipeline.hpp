@@ -78,9 +78,9 @@ class ImuPipeline final : public ImuSource {
 
   void take(const spi::Icm42688Sample& raw) noexcept;
   void setStatus(ImuStatus status, std::int64_t now_ns, OutputSink& sink) noexcept;
-  void reportFaults(std::int64_t now_ns, OutputSink& sink) noexcept;
+  void reportFaults(const FaultCounts& counts, std::int64_t now_ns, OutputSink& sink) noexcept;
   [[nodiscard]] FaultCounts faultCounts() const noexcept;
-  void refreshView(std::size_t samples) noexcept;
+  void refreshView(const FaultCounts& counts, std::size_t samples) noexcept;
 
   spi::Icm42688Driver driver_;
   estimation::ImuMounting mounting_;

@@ -121,6 +121,7 @@ void LoopCore::step() noexcept {
   drainCommands();
   esc_.poll(now_ns);
   observeEscs(now_ns);
+  battery_voltage_v_ = readBatteryVoltageV();  // once a cycle: control, thrust model, record
   runVehicle(now_ns);
   runFlightModes(now_ns);
   computeMotorCommands(now_ns);
@@ -296,7 +297,7 @@ void LoopCore::publishModeChange(const control::ModeTransition& t, std::int64_t 
                                        .peak_m_s2 = static_cast<float>(t.guard_value)}));
 }
 
-double LoopCore::batteryVoltageV() const noexcept {
+double LoopCore::readBatteryVoltageV() const noexcept {
   double sum = 0.0;
   int count = 0;
   for (std::size_t motor = 0; motor < can::kMotorCount; ++motor) {
@@ -324,7 +325,7 @@ void LoopCore::runController(const Eigen::Quaterniond& q_setpoint, double collec
                                .rate_rad_s = imu.rate_rad_s,
                                .q_setpoint = q_setpoint,
                                .collective_thrust_n = collective_n,
-                               .battery_voltage_v = batteryVoltageV(),
+                               .battery_voltage_v = battery_voltage_v_,
                                .dt_s = dt_s,
                                .profile = profile});
   motor_command_ = control_.raw_command;
@@ -399,7 +400,7 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
       motor_command_[motor] = 0;
     }
   }
-  expected_thrust_.update(motor_command_, batteryVoltageV(),
+  expected_thrust_.update(motor_command_, battery_voltage_v_,
                           static_cast<double>(config_.period_ns) * 1e-9);
 }
 
@@ -474,7 +475,7 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
   }
   record.collective_setpoint_n = static_cast<float>(control_.collective_setpoint_n);
   record.allocation_saturated = control_.allocation.roll_pitch_saturated;
-  record.battery_voltage_v = static_cast<float>(batteryVoltageV());
+  record.battery_voltage_v = static_cast<float>(battery_voltage_v_);
   record.imu_samples_lost = imu.samples_lost;
   record.imu_errors = imu.errors;
   record.attitude_wxyz = {

@@ -143,7 +143,8 @@ class LoopCore {
   void runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
                      control::ControlProfile profile, std::int64_t now_ns) noexcept;
   void allMotors(std::int16_t command) noexcept;
-  [[nodiscard]] double batteryVoltageV() const noexcept;
+  /// The mean voltage the fresh ESCs report [V], 0 if none (the motor model then uses nominal).
+  [[nodiscard]] double readBatteryVoltageV() const noexcept;
   void sendRawCommand() noexcept;
   void sendBroadcasts(std::int64_t now_ns) noexcept;
   void publishCycle(std::int64_t now_ns) noexcept;
@@ -186,6 +187,7 @@ class LoopCore {
   /// Vertical speed since the last collision, down positive [m/s]: the world acceleration
   /// (eq. 11) integrated from the impact, where level flight had none.
   double descent_m_s_ = 0.0;
+  double battery_voltage_v_ = 0.0;  // this cycle's readBatteryVoltageV()
 
   ImuStatus imu_status_before_ = ImuStatus::kStarting;
   bool imu_lost_ = false;  // this cycle's update took the IMU from kReady to not ready

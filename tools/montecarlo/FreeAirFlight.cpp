@@ -11,7 +11,6 @@ using sim::tiltDeg;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-constexpr double kGravity = 9.80665;
 
 }  // namespace
 
@@ -40,16 +39,9 @@ FreeAirResult runFreeAir(const FreeAirSpec& spec) {
   sim::ClosedLoopSim sim(config, spec.scenario, observer, spec.hold_s);
   sim_ptr = &sim;
 
-  // The setpoint qrecoverctl would stream, as in sim::runExperiment: level at the scenario's
-  // heading, hover thrust.
-  const Eigen::Quaterniond level(
-      Eigen::AngleAxisd(spec.scenario.attitude_rad.z(), Eigen::Vector3d::UnitZ()));
-  const double hover_fraction =
-      spec.config.airframe.mass_kg * kGravity / (4.0 * spec.config.airframe.max_thrust_per_motor_n);
-  daemon::Command setpoint{.kind = daemon::CommandKind::kSetpoint};
-  setpoint.attitude_wxyz = {static_cast<float>(level.w()), static_cast<float>(level.x()),
-                            static_cast<float>(level.y()), static_cast<float>(level.z())};
-  setpoint.collective_thrust = static_cast<float>(hover_fraction);
+  // As in sim::runExperiment: level at the scenario's heading, hover thrust.
+  const daemon::Command setpoint =
+      sim::levelHoverSetpoint(spec.config, spec.scenario.attitude_rad.z());
 
   const auto hold_steps = static_cast<std::int64_t>(spec.hold_s * 1000.0);
   const auto total_steps = hold_steps + static_cast<std::int64_t>(spec.after_s * 1000.0);

@@ -37,6 +37,16 @@ config::Config calibratedFor(config::Config config, const plant::Scenario& scena
   return config;
 }
 
+daemon::Command levelHoverSetpoint(const config::Config& config, double yaw_rad) {
+  const Eigen::Quaterniond level(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
+  daemon::Command setpoint{.kind = daemon::CommandKind::kSetpoint};
+  setpoint.attitude_wxyz = {static_cast<float>(level.w()), static_cast<float>(level.x()),
+                            static_cast<float>(level.y()), static_cast<float>(level.z())};
+  setpoint.collective_thrust = static_cast<float>(config.airframe.mass_kg * kGravity /
+                                                  (4.0 * config.airframe.max_thrust_per_motor_n));
+  return setpoint;
+}
+
 ExperimentResult runExperiment(const ExperimentSpec& spec) {
   ExperimentResult result;
   const config::Config config =
@@ -60,15 +70,8 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
   sim_ptr = &sim;
   start_ns = sim.nowNs();
 
-  // The setpoint qrecoverctl would stream: level, the scenario's heading, hover thrust.
-  const double yaw = spec.yaw_from_scenario ? spec.scenario.attitude_rad.z() : 0.0;
-  const Eigen::Quaterniond level(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-  const double hover_fraction =
-      spec.config.airframe.mass_kg * kGravity / (4.0 * spec.config.airframe.max_thrust_per_motor_n);
-  daemon::Command setpoint{.kind = daemon::CommandKind::kSetpoint};
-  setpoint.attitude_wxyz = {static_cast<float>(level.w()), static_cast<float>(level.x()),
-                            static_cast<float>(level.y()), static_cast<float>(level.z())};
-  setpoint.collective_thrust = static_cast<float>(hover_fraction);
+  const daemon::Command setpoint = levelHoverSetpoint(
+      spec.config, spec.yaw_from_scenario ? spec.scenario.attitude_rad.z() : 0.0);
 
   const auto hold_steps = static_cast<std::int64_t>(spec.hold_s * 1000.0);
   const auto total_steps = hold_steps + static_cast<std::int64_t>(spec.after_s * 1000.0);

@@ -11,6 +11,7 @@
 
 #include "config/Config.hpp"
 #include "control/FlightModes.hpp"
+#include "daemon/core/Command.hpp"
 #include "tools/plant/Scenario.hpp"
 
 namespace qrecover::sim {
@@ -57,6 +58,10 @@ ExperimentResult runExperiment(const ExperimentSpec& spec);
 /// The config's accelerometer calibration set to the scenario's sensor errors, as a bench
 /// calibration would leave it (what ExperimentSpec::calibrate_accelerometer does).
 config::Config calibratedFor(config::Config config, const plant::Scenario& scenario);
+
+/// The setpoint qrecoverctl would stream for these flights: level at heading yaw_rad, the
+/// collective that holds the airframe's mass up.
+daemon::Command levelHoverSetpoint(const config::Config& config, double yaw_rad);
 
 /// The angle between the body's z axis and the world's down [deg], in [0, 180].
 double tiltDeg(const Eigen::Quaterniond& q_world_from_body);
