@@ -204,6 +204,18 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   EXPECT_EQ(ctl("disarm").status, 0);
   armWhenEscsFresh();
   std::this_thread::sleep_for(500ms);
+  // The run must go past the stall at cycle 1500; how long that takes depends on the VM's speed
+  // (its loop, reading the IMU through CUSE, makes a few hundred cycles a second), so wait for
+  // the cycle count, not for a time.
+  for (int waited = 0; waited < 150; ++waited) {
+    std::smatch cycle;
+    const std::string line = ctl("status").output;
+    if (std::regex_search(line, cycle, std::regex("cycle=([0-9]+)")) &&
+        std::stoull(cycle[1]) > 1700U) {
+      break;
+    }
+    std::this_thread::sleep_for(200ms);
+  }
 
   daemon_->signal(SIGTERM);
   const auto exit_status = daemon_->wait(10s);
