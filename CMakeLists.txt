@@ -45,3 +45,6 @@ if(QRECOVER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The kernel settings the real-time loop relies on (systemd-sysctl applies them at boot).
+install(FILES systemd/sysctl.d/60-qrecoverd.conf DESTINATION lib/sysctl.d)

@@ -83,6 +83,9 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
                             "); refusing to start (loop.allow_non_realtime = false)");
     return 1;
   }
+  if (!memory.warning.empty()) {
+    logMessage(LOG_WARNING, memory.warning);
+  }
 
   std::string error;
   auto transport = can::SocketCanTransport::open(config.can.interface, {}, &error);

@@ -4,10 +4,12 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <sys/prctl.h>
 
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 namespace qrecover::daemon {
 namespace {
@@ -27,6 +29,17 @@ std::string describe(const char* what, int error) {
   return std::string(what) + ": " + std::strerror(error);
 }
 
+// A kernel setting that lets locked memory move, or "" if it is as the loop needs it.
+std::string compactionWarning() {
+  std::ifstream file("/proc/sys/vm/compact_unevictable_allowed");
+  int allowed = 0;
+  if (!(file >> allowed) || allowed == 0) {
+    return "";
+  }
+  return "vm.compact_unevictable_allowed = 1: memory compaction may migrate the locked pages and "
+         "the loop then takes a page fault; set it to 0 (systemd/sysctl.d/60-qrecoverd.conf)";
+}
+
 }  // namespace
 
 RealtimeStatus lockProcessMemory(const RealtimeOptions& options) {
@@ -35,6 +48,11 @@ RealtimeStatus lockProcessMemory(const RealtimeOptions& options) {
   // mmap: what was prefaulted once stays mapped and locked.
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_MAX, 0);
+  // No transparent huge pages: khugepaged collapsing the locked pages into huge ones (and
+  // splitting them back) would make the loop fault on the range it is rewriting.
+  if (prctl(PR_SET_THP_DISABLE, 1, 0, 0, 0) != 0) {
+    status.warning = describe("PR_SET_THP_DISABLE", errno);
+  }
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
     status.memory_locked = true;
   } else {
@@ -47,6 +65,9 @@ RealtimeStatus lockProcessMemory(const RealtimeOptions& options) {
       std::memset(block, 0, options.heap_prefault_bytes);
       std::free(block);
     }
+  }
+  if (const std::string compaction = compactionWarning(); !compaction.empty()) {
+    status.warning += (status.warning.empty() ? "" : "; ") + compaction;
   }
   status.ok = status.memory_locked || options.allow_non_realtime;
   return status;

@@ -20,9 +20,12 @@ struct RealtimeStatus {
   bool memory_locked = false;
   bool pinned = false;
   std::string message;  ///< what was refused and why, for the journal
+  std::string
+      warning;  ///< what was granted but will not hold as well as it should, for the journal
 };
 
-/// Locks memory and tunes malloc for the whole process (call once, early).
+/// Locks memory, turns transparent huge pages off and tunes malloc for the whole process (call
+/// once, early). Warns when the kernel may still move locked pages (memory compaction).
 RealtimeStatus lockProcessMemory(const RealtimeOptions& options);
 
 /// Makes the calling thread the real-time one. Without SCHED_FIFO the result

@@ -46,6 +46,7 @@
 #include "daemon/shell/RingSink.hpp"
 #include "spi/SpidevBus.hpp"
 #include "tests/support/AllocationCounter.hpp"
+#include "tests/support/PageFaultSampler.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -174,7 +175,10 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
   rt.priority = cfg.loop.priority;
   rt.cpu = cfg.loop.cpu;
   rt.allow_non_realtime = true;
-  ASSERT_TRUE(daemon::lockProcessMemory(rt).memory_locked);
+  const daemon::RealtimeStatus memory = daemon::lockProcessMemory(rt);
+  ASSERT_TRUE(memory.memory_locked);
+  // tools/vm-run applies the package's sysctl file, as the vehicle does.
+  EXPECT_EQ(memory.warning, "");
   std::string error;
   auto transport = can::SocketCanTransport::open(cfg.can.interface, {}, &error);
   ASSERT_TRUE(transport) << error;
@@ -239,6 +243,8 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
     ASSERT_LT(waited, 3000) << "the loop did not reach its warm-up: " << loop.cycles() << " cycles";
     std::this_thread::sleep_for(10ms);
   }
+  // Says where a fault happened if one does (the counters below say only that one did).
+  qrecover::testing::PageFaultSampler fault_sampler(probe.tid.load());
   const Faults before = faultsOf(probe.tid.load());
   const std::uint64_t window_start = loop.cycles();
   for (int waited = 0; loop.cycles() < window_start + 5000; ++waited) {
@@ -269,7 +275,10 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
   EXPECT_EQ(trapped_count.load(), 0) << "system calls outside the allow-list:" << numbers;
   EXPECT_EQ(probe.allocations_in_window.load(), 0U);
   ASSERT_GE(before.minor, 0);
-  EXPECT_EQ(after.minor - before.minor, 0) << "minor page faults in the loop";
+  EXPECT_EQ(after.minor - before.minor, 0)
+      << "minor page faults in the loop:"
+      << (fault_sampler.ok() ? qrecover::testing::PageFaultSampler::describe(fault_sampler.faults())
+                             : " (no sampler: " + fault_sampler.error() + ")");
   EXPECT_EQ(after.major - before.major, 0) << "major page faults in the loop";
   EXPECT_GE(loop.cycles(), window_start + 5000);
   // The window covered the IMU path: the sensor was read and the estimate was valid.
