@@ -56,6 +56,8 @@ std::string explanation(const EventRecord& reply, std::uint8_t esc_stale_mask) {
       return "the configuration is invalid";
     case Reason::kForeignMaster:
       return "another node sends RawCommand on the bus";
+    case Reason::kEscErrors:
+      return "ESC " + std::to_string(reply.motor) + " reported errors in the last second";
     case Reason::kSetpointTimeout:
       return "the setpoint stream is not running";
     case Reason::kShutdown:

@@ -2,9 +2,35 @@
 
 namespace qrecover::daemon {
 
-EscMonitor::EscMonitor(std::int64_t foreign_master_holdoff_ns) noexcept
-    : foreign_master_holdoff_ns_(foreign_master_holdoff_ns) {
+EscMonitor::EscMonitor(std::int64_t foreign_master_holdoff_ns,
+                       std::int64_t error_holdoff_ns) noexcept
+    : foreign_master_holdoff_ns_(foreign_master_holdoff_ns), error_holdoff_ns_(error_holdoff_ns) {
   observation_.stale_mask = stale_mask_;
+}
+
+bool EscMonitor::errorEventDue(std::size_t motor, const can::EscReport& report,
+                               std::int64_t now_ns) noexcept {
+  const auto bit = static_cast<std::uint8_t>(1U << motor);
+  bool due = false;
+  // Only a new esc.Status can say something new; a count that went down is an ESC that restarted
+  // (AM32 clears it), which the reboot edge reports.
+  if (report.status_count != error_statuses_[motor]) {
+    error_statuses_[motor] = report.status_count;
+    const bool rose = report.error_count > error_counts_[motor];
+    error_counts_[motor] = report.error_count;
+    if (rose) {
+      last_error_rise_ns_[motor] = now_ns;
+      if ((error_mask_ & bit) == 0 || now_ns - last_error_event_ns_[motor] >= error_holdoff_ns_) {
+        last_error_event_ns_[motor] = now_ns;
+        due = true;
+      }
+      error_mask_ = static_cast<std::uint8_t>(error_mask_ | bit);
+    }
+  }
+  if ((error_mask_ & bit) != 0 && now_ns - last_error_rise_ns_[motor] > error_holdoff_ns_) {
+    error_mask_ = static_cast<std::uint8_t>(error_mask_ & ~bit);
+  }
+  return due;
 }
 
 const EscObservation& EscMonitor::observe(const can::EscLink& esc, std::int64_t now_ns,
@@ -30,9 +56,13 @@ const EscObservation& EscMonitor::observe(const can::EscLink& esc, std::int64_t 
       observation_.rebooted_mask = static_cast<std::uint8_t>(observation_.rebooted_mask | bit);
       event(EventKind::kEscRebooted, motor, report.reboots);
     }
+    if (errorEventDue(motor, report, now_ns)) {
+      event(EventKind::kEscErrors, motor, report.error_count);
+    }
     observation_.rpm[motor] = report.rpm;
   }
   observation_.stale_mask = stale_mask_;
+  observation_.error_mask = error_mask_;
 
   // The count, not the time, says whether a new foreign RawCommand arrived: a time of 0 is both
   // "never" and a valid stamp on a clock that starts at 0.

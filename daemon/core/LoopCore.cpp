@@ -104,7 +104,7 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& 
       esc_(esc),
       commands_(commands),
       sink_(sink),
-      esc_monitor_(config.foreign_master_holdoff_ns),
+      esc_monitor_(config.foreign_master_holdoff_ns, config.esc_error_holdoff_ns),
       setpoint_stream_(config.setpoint_timeout_ns, levelHover(config.hover_collective_thrust)),
       arming_schedule_(config.arming_status_period_ns, clock.nowNs()),
       node_status_schedule_(config.node_status_period_ns, clock.nowNs()),
@@ -447,6 +447,7 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
   record.cycle = cycle_;
   record.state = vehicle_.state();
   record.esc_stale_mask = escs.stale_mask;
+  record.esc_error_mask = escs.error_mask;
   record.setpoint_from_stream = setpoint_stream_.streaming();
   record.command = motor_command_;
   record.esc_rpm = escs.rpm;
@@ -493,6 +494,7 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
 VehicleInputs LoopCore::vehicleInputs() const noexcept {
   const EscObservation& escs = esc_monitor_.last();
   return VehicleInputs{.esc_stale_mask = escs.stale_mask,
+                       .esc_error_mask = escs.error_mask,
                        .foreign_master_recent = escs.foreign_master_recent,
                        .imu_ready = imu_.view().status == ImuStatus::kReady};
 }

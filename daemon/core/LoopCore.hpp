@@ -62,6 +62,8 @@ struct LoopCoreConfig {
   std::int64_t setpoint_timeout_ns = 200'000'000;
   /// Arming is refused for this long after a foreign RawCommand was heard [ns].
   std::int64_t foreign_master_holdoff_ns = 500'000'000;
+  /// An ESC whose error count rose blocks arming for this long after the last rise [ns].
+  std::int64_t esc_error_holdoff_ns = 1'000'000'000;
   /// Collective thrust of the level-hover setpoint held without a stream [0, 1].
   float hover_collective_thrust = 0.0F;
   /// Cycles of zero command an ESC gets after arming or after it rebooted, before idle [cycles].

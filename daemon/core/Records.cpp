@@ -38,6 +38,8 @@ const char* toString(EventKind kind) noexcept {
       return "setpoint_timeout";
     case EventKind::kForeignMaster:
       return "foreign_master";
+    case EventKind::kEscErrors:
+      return "esc_errors";
     case EventKind::kOverrun:
       return "overrun";
     case EventKind::kSetpointStreamStarted:
@@ -74,6 +76,8 @@ const char* toString(Reason reason) noexcept {
       return "config_invalid";
     case Reason::kForeignMaster:
       return "foreign_master";
+    case Reason::kEscErrors:
+      return "esc_errors";
     case Reason::kSetpointTimeout:
       return "setpoint_timeout";
     case Reason::kShutdown:

@@ -33,6 +33,7 @@ enum class EventKind : std::uint8_t {
   kImuFault,               ///< reason = which fault, value = how many since the last report
   kModeChanged,            ///< mode_from -> mode_to with mode_cause (the recovery automaton)
   kCollision,              ///< the detector fired: peak and delta_v so far, value = event count
+  kEscErrors,  ///< motor's esc.Status error_count rose; value = its count (at most one a second)
 };
 
 /// Where the IMU path stands (daemon/core/ImuPipeline).
@@ -66,6 +67,7 @@ enum class Reason : std::uint8_t {
   kImuFrozen,          ///< the sensor repeated the same raw values: stuck
   kImuClipping,        ///< samples at the end of the gyro or accelerometer range
   kImuReset,           ///< the driver reset the sensor
+  kEscErrors,          ///< an ESC reported new errors within the hold-off (esc.Status error_count)
 };
 
 struct CycleRecord {
@@ -73,6 +75,7 @@ struct CycleRecord {
   std::uint64_t cycle = 0;
   VehicleState state = VehicleState::kDisarmed;
   std::uint8_t esc_stale_mask = 0;        ///< bit i: motor i+1 stale
+  std::uint8_t esc_error_mask = 0;        ///< bit i: motor i+1 reported new errors recently
   bool setpoint_from_stream = false;      ///< false: holding level hover (no stream running)
   std::array<std::int16_t, 4> command{};  ///< RawCommand sent, per motor
   std::array<std::int32_t, 4> esc_rpm{};  ///< last reported, per motor
@@ -122,7 +125,7 @@ struct EventRecord {
   std::uint8_t motor = 0;  ///< 1..4 for ESC events, 0 otherwise
   std::uint32_t request_id = 0;
   /// Event-specific: missed periods (kOverrun), the stale mask (arm refused for kEscStale),
-  /// the ESC's reboot count (kEscRebooted).
+  /// the ESC's reboot count (kEscRebooted), its error count (kEscErrors).
   std::uint64_t value = 0;
   /// kModeChanged: the recovery automaton's transition and its cause.
   control::FlightMode mode_from = control::FlightMode::kNormal;

@@ -40,6 +40,9 @@ Reason armGuard(const VehicleInputs& inputs, bool shut_down) noexcept {
   if (inputs.esc_stale_mask != 0) {
     return Reason::kEscStale;
   }
+  if (inputs.esc_error_mask != 0) {
+    return Reason::kEscErrors;
+  }
   if (inputs.foreign_master_recent) {
     return Reason::kForeignMaster;
   }
@@ -193,9 +196,11 @@ void VehicleStateMachine::handleCommand(const Command& command, const VehicleInp
       .motor = 0,
       .request_id = command.request_id,
       .value = 0};
-  if (refused == Reason::kEscStale) {
-    reply.motor = firstMotorOf(inputs.esc_stale_mask);
-    reply.value = inputs.esc_stale_mask;
+  if (refused == Reason::kEscStale || refused == Reason::kEscErrors) {
+    const std::uint8_t mask =
+        refused == Reason::kEscStale ? inputs.esc_stale_mask : inputs.esc_error_mask;
+    reply.motor = firstMotorOf(mask);
+    reply.value = mask;
   }
   sink.publish(Record::of(reply));
 }

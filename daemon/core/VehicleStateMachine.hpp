@@ -39,6 +39,7 @@ enum class Trigger : std::uint8_t {
 /// What the guards look at, observed by the loop this cycle.
 struct VehicleInputs {
   std::uint8_t esc_stale_mask = 0;     ///< bit i: motor i+1 stale
+  std::uint8_t esc_error_mask = 0;     ///< bit i: motor i+1 reported new errors recently
   bool foreign_master_recent = false;  ///< another node sent RawCommand within the hold-off
   bool imu_ready = false;              ///< IMU running, gyro bias measured, attitude initialised
 };

@@ -13,6 +13,7 @@ int priorityOf(const EventRecord& event) {
   switch (event.kind) {
     case EventKind::kEscStale:
     case EventKind::kEscRebooted:
+    case EventKind::kEscErrors:
     case EventKind::kSetpointTimeout:
     case EventKind::kForeignMaster:
     case EventKind::kOverrun:

@@ -50,6 +50,7 @@ class FakeEsc {
       status.temperature_k = 300.0F;
       status.rpm = spinning() ? 1000 + command_ : 0;
       status.esc_index = esc_index_;
+      status.error_count = error_count_;
       publish(status);
     }
     if (now_ns >= next_node_status_ns_) {
@@ -59,6 +60,9 @@ class FakeEsc {
       publish(heartbeat);
     }
   }
+
+  /// Counts `count` more errors (failed starts, desyncs), reported from the next esc.Status on.
+  void addErrors(std::uint32_t count) noexcept { error_count_ += count; }
 
   /// Stops (true) or resumes (false) everything it publishes, as a cut wire would.
   void setSilent(bool silent) noexcept { silent_ = silent; }
@@ -70,6 +74,7 @@ class FakeEsc {
     next_node_status_ns_ = now_ns;
     armed_ = false;
     zero_seen_ = false;
+    error_count_ = 0;  // AM32 counts from its boot
   }
 
   [[nodiscard]] bool armed() const noexcept { return armed_; }
@@ -133,6 +138,7 @@ class FakeEsc {
   std::int64_t next_node_status_ns_;
   dronecan::TransferIdCounters transfer_ids_;
   bool silent_ = false;
+  std::uint32_t error_count_ = 0;
   bool armed_ = false;
   bool zero_seen_ = false;
   std::int16_t command_ = 0;

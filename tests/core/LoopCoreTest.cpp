@@ -309,6 +309,60 @@ TEST_F(LoopCoreTest, ArmRefusedWhileForeignMasterSeenInTheLast500Ms) {
   EXPECT_EQ(h.sink().events(EventKind::kForeignMaster).size(), 2U);
 }
 
+TEST_F(LoopCoreTest, EscErrorsAreReportedAndBlockArmingForASecondAfterTheLastRise) {
+  h.steps(100);  // every ESC has reported
+  h.esc(1).addErrors(3);
+  h.steps(50);  // the next esc.Status (25 Hz) carries them
+  auto errors = h.sink().events(EventKind::kEscErrors);
+  ASSERT_EQ(errors.size(), 1U);
+  EXPECT_EQ(errors[0].motor, 2U);
+  EXPECT_EQ(errors[0].value, 3U);
+  const std::int64_t rose_at = errors[0].time_ns;
+  EXPECT_EQ(h.sink().cycles().back().esc_error_mask, 0x02);
+
+  h.send(CommandKind::kArm, 31);
+  h.step();
+  const auto refused = h.sink().events(EventKind::kCommandRefused);
+  ASSERT_EQ(refused.size(), 1U);
+  EXPECT_EQ(refused[0].reason, Reason::kEscErrors);
+  EXPECT_EQ(refused[0].motor, 2U);
+  EXPECT_EQ(refused[0].value, 0x02U);
+
+  // The same count again in later statuses is not new: a second after the rise, arming is allowed.
+  while (now() <= rose_at + kS) {
+    h.step();
+  }
+  h.step();  // the cycle that starts past the hold-off
+  EXPECT_EQ(h.sink().cycles().back().esc_error_mask, 0);
+  EXPECT_EQ(h.sink().events(EventKind::kEscErrors).size(), 1U);
+  armAndSettle(32);
+}
+
+TEST_F(LoopCoreTest, EscErrorsInFlightAreReportedAtMostOnceASecondAndTheVehicleFliesOn) {
+  h.steps(100);
+  armAndSettle();
+  const std::int64_t first_at = now();
+  // A count that keeps rising, every status for 1.5 s: two events (one a second), no failsafe.
+  while (now() < first_at + 1'500 * kMs) {
+    h.esc(0).addErrors(1);
+    h.steps(40);
+  }
+  const auto errors = h.sink().events(EventKind::kEscErrors);
+  ASSERT_EQ(errors.size(), 2U);
+  EXPECT_EQ(errors[0].motor, 1U);
+  EXPECT_GE(errors[1].time_ns - errors[0].time_ns, kS);
+  EXPECT_GT(errors[1].value, errors[0].value);
+  EXPECT_EQ(h.core().state(), VehicleState::kArmed);
+  EXPECT_TRUE(h.esc(0).spinning()) << "an ESC reporting errors still spins: cutting it would crash";
+
+  // A reboot clears AM32's count: the lower count is no rise (the reboot has its own event).
+  h.steps(2'000);  // uptime past 1 s, so the reboot shows
+  h.esc(0).reboot(now());
+  h.steps(100);
+  EXPECT_EQ(h.sink().events(EventKind::kEscErrors).size(), 2U);
+  EXPECT_EQ(h.sink().events(EventKind::kEscRebooted).size(), 1U);
+}
+
 TEST_F(LoopCoreTest, DisarmStopsTheMotorsAndAnnouncesAtOnce) {
   h.steps(5);
   armAndSettle();
