@@ -38,6 +38,7 @@ add_subdirectory(spi)
 add_subdirectory(estimation)
 add_subdirectory(control)
 add_subdirectory(config)
+add_subdirectory(telemetry)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 

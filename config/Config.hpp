@@ -135,6 +135,19 @@ struct Command {
   bool operator==(const Command&) const = default;
 };
 
+// Telemetry over Cyclone DDS (docs/TELEMETRY.md).
+struct Dds {
+  bool enabled;
+  int domain_id;
+  std::string interface;  // "lo": this host only; empty: CYCLONEDDS_URI decides
+  int state_batch;        // cycles per rt/qrecover/state sample
+  int lite_rate_hz;
+  int health_rate_hz;
+  int event_history;  // events kept for late joiners
+
+  bool operator==(const Dds&) const = default;
+};
+
 struct Config {
   Airframe airframe;
   Can can;
@@ -145,6 +158,7 @@ struct Config {
   Control control;
   Recovery recovery;
   Command command;
+  Dds dds;
 
   bool operator==(const Config&) const = default;
 };

@@ -38,6 +38,9 @@ const std::vector<SectionSpec>& sections() {
        "The collision-recovery strategy of the paper: detection, the hybrid modes (COLLISION,\n"
        "IDLING, RECOVERY) and the recovery controller's gains and limits."},
       {"command", "The local control socket."},
+      {"dds",
+       "Telemetry over Cyclone DDS: topics rt/qrecover/state, state_lite, event, health and\n"
+       "info (docs/TELEMETRY.md), published by the telemetry thread, never by the loop."},
   };
   return kSections;
 }
@@ -235,6 +238,29 @@ const std::vector<KeySpec>& schema() {
       {"command", "setpoint_timeout_ms", "ms", IntegerRange{20, 5000}, integerValue(200),
        "A setpoint older than this counts as lost.",
        bind<&Config::command, &Command::setpoint_timeout_ms>()},
+
+      // [dds]
+      {"dds", "enabled", "", AnyBoolean{}, booleanValue(true),
+       "Publish telemetry over DDS; false: no DDS participant at all.",
+       bind<&Config::dds, &Dds::enabled>()},
+      {"dds", "domain_id", "", IntegerRange{0, 232}, integerValue(0),
+       "DDS domain id (ROS_DOMAIN_ID's meaning; 232 is the largest RTPS allows on UDP).",
+       bind<&Config::dds, &Dds::domain_id>()},
+      {"dds", "interface", "", StringRule{0, 15}, stringValue("lo"),
+       "Network interface of DDS; \"lo\" keeps it on this host; empty: CYCLONEDDS_URI decides.",
+       bind<&Config::dds, &Dds::interface>()},
+      {"dds", "state_batch", "cycles", IntegerRange{1, 50}, integerValue(10),
+       "Loop cycles per rt/qrecover/state sample (10 at 1 kHz: 100 samples/s).",
+       bind<&Config::dds, &Dds::state_batch>()},
+      {"dds", "lite_rate_hz", "Hz", IntegerRange{1, 200}, integerValue(50),
+       "Rate of rt/qrecover/state_lite, one cycle per sample (dashboards over Wi-Fi).",
+       bind<&Config::dds, &Dds::lite_rate_hz>()},
+      {"dds", "health_rate_hz", "Hz", IntegerRange{1, 50}, integerValue(10),
+       "Rate of rt/qrecover/health (loop timing, fault and loss counters).",
+       bind<&Config::dds, &Dds::health_rate_hz>()},
+      {"dds", "event_history", "events", IntegerRange{16, 65536}, integerValue(4096),
+       "Events the publisher keeps for readers that join late (transient-local depth).",
+       bind<&Config::dds, &Dds::event_history>()},
   };
   return kSchema;
 }

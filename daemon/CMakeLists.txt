@@ -13,7 +13,7 @@ add_library(qrecover_shell STATIC
 qrecover_target_defaults(qrecover_shell)
 target_link_libraries(qrecover_shell PUBLIC
   qrecover_loop_core qrecover_command qrecover_esc_link_config qrecover_can qrecover_config
-  PkgConfig::SYSTEMD Threads::Threads)
+  qrecover_telemetry PkgConfig::SYSTEMD Threads::Threads)
 
 add_executable(qrecoverd qrecoverd_main.cpp)
 qrecover_target_defaults(qrecoverd)

@@ -18,6 +18,7 @@ add_subdirectory(control)
 add_subdirectory(imu_path)
 add_subdirectory(sim)
 add_subdirectory(reach)
+add_subdirectory(telemetry)
 
 # The code is formatted as .clang-format says.
 add_test(NAME clang_format COMMAND ${CMAKE_SOURCE_DIR}/tools/check-format)

@@ -31,6 +31,7 @@
 #include "daemon/shell/RingSink.hpp"
 #include "daemon/shell/TelemetryThread.hpp"
 #include "spi/SpidevBus.hpp"
+#include "telemetry/DdsPublisher.hpp"
 
 namespace qrecover::daemon {
 namespace {
@@ -123,12 +124,30 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   MonotonicClock clock;
   LoopCore core(loopCoreConfigFrom(config), clock, imu, esc, commands, sink);
 
+  const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;
+  RealtimeLoop<LoopCore> loop(core, period_ns, faults);
+
   StatusBoard board;
   StatusBoardFeed board_feed(board);
   JournalLogger journal;
   std::vector<RecordConsumer*> consumers{&journal, &board_feed};
   if (recorder) {
     consumers.push_back(recorder.get());
+  }
+  std::unique_ptr<telemetry::DdsPublisher> dds;
+  if (config.dds.enabled) {
+    telemetry::DdsPublisherOptions dds_options = telemetry::ddsPublisherOptionsFrom(config);
+    dds_options.config_path = options.config_path;
+    dds_options.config_hash = telemetry::configFileHash(options.config_path);
+    dds_options.ring_dropped = [&records] { return records.overflowCount(); };
+    // Written by the loop thread before its first record; read after one arrived.
+    dds_options.first_deadline_ns = [&loop] { return loop.counters().first_deadline_ns; };
+    dds = telemetry::DdsPublisher::create(dds_options, error);
+    if (!dds) {
+      logMessage(LOG_ERR, "cannot start DDS telemetry: " + error);
+      return 1;
+    }
+    consumers.push_back(dds.get());
   }
   TelemetryThread telemetry(records, std::move(consumers), config.loop.telemetry_cpu);
   CommandServer server(config.command, commands, board);
@@ -141,8 +160,6 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
 
   std::atomic<bool> stop{false};
   std::atomic<int> loop_status{0};
-  const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;
-  RealtimeLoop<LoopCore> loop(core, period_ns, faults);
   std::thread loop_thread([&] {
     const RealtimeStatus rt = makeThreadRealtime(rt_options);
     if (!rt.message.empty()) {
@@ -169,6 +186,9 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   loop_thread.join();
   server.stop();
   telemetry.stop();
+  if (dds) {
+    dds->finish();
+  }
   logMessage(LOG_INFO,
              "stopped after " + std::to_string(loop.counters().cycles) + " cycles: late wake-ups " +
                  std::to_string(loop.counters().late_wakeups) + ", missed periods " +
