@@ -126,6 +126,19 @@ struct Recovery {
   bool operator==(const Recovery&) const = default;
 };
 
+// The reachability guard of the IDLING to RECOVERY switch and how its table is computed.
+struct Reachability {
+  std::string guard_table;        // table file; relative: next to the config, then shipped
+  double horizon_s;               // [s] capture within this
+  int tilt_nodes;                 // grid nodes over the full turn of tilt
+  int rate_nodes;                 // grid nodes of the rate axis
+  double rate_max_deg_s;          // [deg/s] rate axis from -this to this
+  double torque_error;            // relative torque error in the disturbance
+  double disturbance_torque_n_m;  // [N m] torque disturbance on top
+
+  bool operator==(const Reachability&) const = default;
+};
+
 // The local control socket.
 struct Command {
   std::string socket_path;
@@ -157,6 +170,7 @@ struct Config {
   Estimator estimator;
   Control control;
   Recovery recovery;
+  Reachability reachability;
   Command command;
   Dds dds;
 

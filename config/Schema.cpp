@@ -37,6 +37,10 @@ const std::vector<SectionSpec>& sections() {
       {"recovery",
        "The collision-recovery strategy of the paper: detection, the hybrid modes (COLLISION,\n"
        "IDLING, RECOVERY) and the recovery controller's gains and limits."},
+      {"reachability",
+       "The Hamilton-Jacobi guard of the IDLING to RECOVERY switch: the table qrecover-reach\n"
+       "computes from this file (its [airframe], [esc], [control], [recovery] and this\n"
+       "section) and how. The daemon refuses to start on a table computed for other values."},
       {"command", "The local control socket."},
       {"dds",
        "Telemetry over Cyclone DDS: topics rt/qrecover/state, state_lite, event, health and\n"
@@ -225,6 +229,29 @@ const std::vector<KeySpec>& schema() {
       {"recovery", "rate_limit_deg_s", "deg/s", FloatRange{10.0, 2000.0}, floatValue(1000.0),
        "Roll and pitch rate limit while recovering (above normal flight's).",
        bind<&Config::recovery, &Recovery::rate_limit_deg_s>()},
+
+      // [reachability]
+      {"reachability", "guard_table", "", StringRule{1, 255}, stringValue("guard_recovery.qrt"),
+       "Guard table file; a relative path is looked up next to this file, then in the shipped set.",
+       bind<&Config::reachability, &Reachability::guard_table>()},
+      {"reachability", "horizon_s", "s", FloatRange{0.1, 3.0}, floatValue(1.0),
+       "Recovery capture set: states that reach the recovery target set within this.",
+       bind<&Config::reachability, &Reachability::horizon_s>()},
+      {"reachability", "tilt_nodes", "", IntegerRange{36, 720}, integerValue(180),
+       "Grid nodes over the full turn of tilt (periodic, -180 to 180 deg).",
+       bind<&Config::reachability, &Reachability::tilt_nodes>()},
+      {"reachability", "rate_nodes", "", IntegerRange{21, 1001}, integerValue(241),
+       "Grid nodes of the body-rate axis, from -rate_max_deg_s to rate_max_deg_s.",
+       bind<&Config::reachability, &Reachability::rate_nodes>()},
+      {"reachability", "rate_max_deg_s", "deg/s", FloatRange{100.0, 3000.0}, floatValue(1000.0),
+       "Edge of the grid's rate axis; a faster state counts as outside the set.",
+       bind<&Config::reachability, &Reachability::rate_max_deg_s>()},
+      {"reachability", "torque_error", "", FloatRange{0.0, 0.9}, floatValue(0.3),
+       "Disturbance: relative error of the delivered torque (thrust map, inertia, motor lag).",
+       bind<&Config::reachability, &Reachability::torque_error>()},
+      {"reachability", "disturbance_torque_n_m", "N m", FloatRange{0.0, 1.0}, floatValue(0.005),
+       "Disturbance: torque bound on top (centre-of-mass offset, rotor mismatch, drag).",
+       bind<&Config::reachability, &Reachability::disturbance_torque_n_m>()},
 
       // [command]
       {"command", "socket_path", "",

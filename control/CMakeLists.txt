@@ -6,6 +6,7 @@ add_library(qrecover_control STATIC
   AttitudeThrustController.cpp
   CollectiveThrust.cpp
   FlightModes.cpp
+  GuardTable.cpp
   MotorModel.cpp
   RateController.cpp
   ThrustAllocation.cpp)

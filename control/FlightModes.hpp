@@ -20,8 +20,9 @@
 //   RECOVERY   the recovery controller drives the attitude to level (recovery limits), the yaw
 //              held where it was at the collision
 //
-// The IDLING -> RECOVERY guard is a reachable-set test behind ReachabilityGuard. Until the HJ
-// tables land, the placeholder is the paper's idling target box (IdlingTargetBox).
+// The IDLING -> RECOVERY guard is a reachable-set test behind ReachabilityGuard: in the loop, the
+// recovery capture set computed offline (control/GuardTable.hpp, docs/REACHABILITY.md); without a
+// table (the baseline) NoGuard, which never holds, so IDLING ends on its timeout.
 //
 // Pure: no clock (time in the inputs), no I/O, no allocation.
 #include <Eigen/Core>
@@ -62,7 +63,14 @@ class ReachabilityGuard {
   ReachabilityGuard& operator=(const ReachabilityGuard&) = default;
 };
 
-/// The placeholder guard until the HJ tables: the paper's idling target set (§3.3), per axis
+/// A guard that never holds (value +1): IDLING always ends on idling_timeout_s.
+class NoGuard final : public ReachabilityGuard {
+ public:
+  [[nodiscard]] double value(const GuardState&) const noexcept override { return 1.0; }
+};
+
+/// The paper's idling target set (§3.3) as a guard, for tests and for the check of how it sits in
+/// the capture set (tests/reach); not the loop's guard (GuardTable is). Per axis
 /// |theta| = 110 +- 20 deg with the rate turning it back toward level at 180 +- 85 deg/s
 /// (theta_dot = -180 deg/s for theta = +110 deg), on either axis; level itself (|theta| below the
 /// box) counts as inside too. The value is the largest normalised distance outside the box (<= 0

@@ -110,7 +110,7 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& 
       node_status_schedule_(config.node_status_period_ns, clock.nowNs()),
       start_ns_(clock.nowNs()),
       controller_(config.controller),
-      modes_(config.modes, guard_),
+      modes_(config.modes, config.guard != nullptr ? *config.guard : no_guard_),
       expected_thrust_(config.motors) {}
 
 void LoopCore::step() noexcept {

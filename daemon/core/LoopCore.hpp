@@ -75,6 +75,9 @@ struct LoopCoreConfig {
   /// false: the baseline (collision handling off, the normal controller only).
   bool recovery_enabled = true;
   control::FlightModesConfig modes{};
+  /// The IDLING -> RECOVERY guard (the recovery capture set's table, loadRecoveryGuard), kept by
+  /// pointer; it must outlive the core. Null: control::NoGuard, IDLING ends on its timeout.
+  const control::ReachabilityGuard* guard = nullptr;
   /// RawCommand of every motor in IDLING [0, 8191].
   std::int16_t idling_command = 0;
   /// The collective that holds the vehicle up, m g [N].
@@ -175,7 +178,7 @@ class LoopCore {
   std::array<std::int16_t, can::kMotorCount> motor_command_{};
 
   control::AttitudeThrustController controller_;
-  control::IdlingTargetBox guard_{};
+  control::NoGuard no_guard_{};
   control::FlightModes modes_;
   ExpectedThrust expected_thrust_;
   Eigen::Quaterniond recovery_setpoint_ = Eigen::Quaterniond::Identity();

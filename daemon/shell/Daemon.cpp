@@ -23,6 +23,7 @@
 #include "daemon/command/StatusBoard.hpp"
 #include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/CycleCsvRecorder.hpp"
 #include "daemon/shell/JournalLogger.hpp"
 #include "daemon/shell/MonotonicClock.hpp"
@@ -122,7 +123,19 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   rt::SpscRing<Record> records(config.loop.ring_capacity);
   RingSink sink(records);
   MonotonicClock clock;
-  LoopCore core(loopCoreConfigFrom(config), clock, imu, esc, commands, sink);
+  // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
+  // or another airframe than this config, and the daemon does not start (it could not arm).
+  LoopCoreConfig core_config = loopCoreConfigFrom(config);
+  RecoveryGuardLoad guard;
+  if (config.recovery.enabled) {
+    guard = loadRecoveryGuard(config, options.config_path);
+    if (!guard.table) {
+      logMessage(LOG_ERR, guard.error + "; refusing to start");
+      return 1;
+    }
+    core_config.guard = guard.table.get();
+  }
+  LoopCore core(core_config, clock, imu, esc, commands, sink);
 
   const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;
   RealtimeLoop<LoopCore> loop(core, period_ns, faults);

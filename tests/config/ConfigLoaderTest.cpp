@@ -137,7 +137,7 @@ TEST(ConfigLoaderTest, UnknownTopLevelKeyIsAnError) {
   EXPECT_EQ(result.errors[0].column, 1);
   EXPECT_EQ(result.errors[0].message,
             "verbose is an unknown top-level key: allowed sections airframe, can, esc, loop, imu, "
-            "estimator, control, recovery, command, dds");
+            "estimator, control, recovery, reachability, command, dds");
 }
 
 TEST(ConfigLoaderTest, UnknownKeyInASectionIsAnError) {

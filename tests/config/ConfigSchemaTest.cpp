@@ -83,9 +83,9 @@ TEST(ConfigSchemaTest, DescriptionsAreOneSentenceOnOneLine) {
 // A name that ends in a unit carries that unit, so `mass_kg` cannot be documented in grams.
 TEST(ConfigSchemaTest, UnitSuffixOfTheNameMatchesTheUnit) {
   const std::vector<std::pair<std::string_view, std::string_view>> suffixes = {
-      {"_kg_m2", "kg m^2"}, {"_kg", "kg"},      {"_m", "m"},     {"_n", "N"},
-      {"_deg_s", "deg/s"},  {"_m_s2", "m/s^2"}, {"_m_s", "m/s"}, {"_deg", "deg"},
-      {"_s", "s"},          {"_ms", "ms"},      {"_hz", "Hz"},
+      {"_kg_m2", "kg m^2"}, {"_n_m", "N m"},     {"_kg", "kg"},      {"_m", "m"},
+      {"_n", "N"},          {"_deg_s", "deg/s"}, {"_m_s2", "m/s^2"}, {"_m_s", "m/s"},
+      {"_deg", "deg"},      {"_s", "s"},         {"_ms", "ms"},      {"_hz", "Hz"},
   };
   for (const auto& spec : schema()) {
     for (const auto& [suffix, unit] : suffixes) {

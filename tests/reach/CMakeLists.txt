@@ -13,3 +13,25 @@ qrecover_add_gtest(reach_test
     SolverTest.cpp
   LIBS qrecover_reach
   LABELS unit)
+
+# The loader qrecoverd calls at start: the shipped table, corrupted and mismatched tables.
+qrecover_add_gtest(recovery_guard_test
+  SOURCES RecoveryGuardTest.cpp
+  LIBS qrecover_loop_core
+  LABELS unit)
+target_compile_definitions(recovery_guard_test PRIVATE
+  QRECOVER_SHIPPED_CONFIG="${PROJECT_SOURCE_DIR}/config/qrecoverd.toml")
+
+# qrecover-reach regenerates the shipped guard table bit for bit from the shipped config, with
+# one thread and with two.
+foreach(threads 1 2)
+  add_test(NAME guard_table_regenerates_${threads}_threads
+    COMMAND ${CMAKE_COMMAND}
+      -DREACH=$<TARGET_FILE:qrecover-reach>
+      -DCONFIG=${PROJECT_SOURCE_DIR}/config/qrecoverd.toml
+      -DSHIPPED=${PROJECT_SOURCE_DIR}/config/guard_recovery.qrt
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/guard_recovery_${threads}.qrt
+      -DTHREADS=${threads}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/RegenerateGuardTable.cmake)
+  set_tests_properties(guard_table_regenerates_${threads}_threads PROPERTIES LABELS unit)
+endforeach()

@@ -4,14 +4,16 @@
 // impact to the recovery target set, the peak tilt and rate, the altitude lost.
 //
 // What the baseline does here is its own outcome, asserted as measured: on this plant the
-// PX4-like controller, which never lets go of the vehicle, also levels it after both hits, with a
-// smaller roll and less altitude lost at 2.0 m/s than the strategy, whose COLLISION and IDLING
-// modes hold the motors low while the vehicle rolls past 90 deg (the paper's "rolled over").
+// PX4-like controller, which never lets go of the vehicle, also levels it after both hits. With
+// the recovery capture set as the IDLING -> RECOVERY guard the strategy switches to RECOVERY as
+// soon as the contact has ended (the state is already inside the set), so at 2.0 m/s it rolls
+// less and loses less height than the baseline.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "config/Config.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "tools/sim/Experiment.hpp"
 
 namespace qrecover::sim {
@@ -30,8 +32,10 @@ ExperimentResult fly(const char* scenario, bool recovery) {
       r.modeSequence().c_str(), r.recovered ? "yes" : "no", r.time_to_target_s, r.peak_tilt_deg,
       r.peak_rate_deg_s, r.altitude_lost_m, r.crashed ? "yes" : "no");
   for (const ModeStep& m : r.modes) {
-    std::printf("  %+.3f s -> %s (%s)\n", m.time_s, control::toString(m.to),
-                control::toString(m.cause));
+    std::printf("  %+.3f s -> %s (%s), guard %.3f, true tilt %.1f %.1f deg, rate %.0f %.0f deg/s\n",
+                m.time_s, control::toString(m.to), control::toString(m.cause), m.guard_value,
+                m.truth.tilt_rad.x() * 57.29578, m.truth.tilt_rad.y() * 57.29578,
+                m.truth.rate_rad_s.x() * 57.29578, m.truth.rate_rad_s.y() * 57.29578);
   }
   return r;
 }
@@ -54,8 +58,18 @@ TEST(PaperExperiments, TwoMetresPerSecondWithRecovery) {
   EXPECT_LT(r.detection_delay_s, 0.005);
   EXPECT_TRUE(r.recovered);
   EXPECT_FALSE(r.crashed);
-  EXPECT_GT(r.peak_tilt_deg, 90.0) << "the 2.0 m/s hit rolls the vehicle over";
   EXPECT_EQ(r.modeSequence(), "NORMAL>COLLISION>IDLING>RECOVERY>NORMAL");
+  // IDLING ends on the recovery capture set's table (issue 6), not on the timeout, and the true
+  // state at the switch lies inside that set.
+  ASSERT_EQ(r.modes.size(), 4U);
+  const ModeStep& to_recovery = r.modes[2];
+  EXPECT_EQ(to_recovery.cause, control::ModeCause::kGuardHolds);
+  EXPECT_LE(to_recovery.guard_value, 0.0);
+  const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config::defaults(), {});
+  ASSERT_TRUE(guard.table) << guard.error;
+  EXPECT_LE(guard.table->value(to_recovery.truth), 0.0)
+      << "true tilt " << to_recovery.truth.tilt_rad.transpose() << " rad, rate "
+      << to_recovery.truth.rate_rad_s.transpose() << " rad/s";
 }
 
 TEST(PaperExperiments, HalfAMetrePerSecondBaseline) {

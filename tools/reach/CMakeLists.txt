@@ -31,10 +31,17 @@ qrecover_target_defaults(qrecover_reach)
 target_compile_options(qrecover_reach PUBLIC -ffp-contract=off PRIVATE -O3)
 target_link_libraries(qrecover_reach PUBLIC Threads::Threads)
 
+# The quadrotor's recovery sets and the daemon's guard table from a config (the model's
+# constants come from the loop core's own configuration, daemon/core/RecoveryGuard).
+add_library(qrecover_reach_recovery STATIC RecoverySets.cpp Png.cpp)
+qrecover_target_defaults(qrecover_reach_recovery)
+target_compile_options(qrecover_reach_recovery PRIVATE -O3)
+target_link_libraries(qrecover_reach_recovery PUBLIC qrecover_reach qrecover_loop_core qrecover_config)
+
 add_executable(qrecover-reach qrecover_reach_main.cpp)
 qrecover_target_defaults(qrecover-reach)
 target_compile_options(qrecover-reach PRIVATE -O3)
-target_link_libraries(qrecover-reach PRIVATE qrecover_reach)
+target_link_libraries(qrecover-reach PRIVATE qrecover_reach qrecover_reach_recovery)
 
 add_executable(qrecover-reach-bench reach_bench.cpp)
 qrecover_target_defaults(qrecover-reach-bench)

@@ -1,18 +1,25 @@
 // qrecover-reach: solves one of the standard reachability problems (Problems.hpp) and writes
-// the value grid as a guard table (GuardTableFormat.hpp).
+// the value grid as a guard table (GuardTableFormat.hpp); or, with --config, computes the
+// quadrotor's recovery sets from a qrecoverd.toml and writes the daemon's guard table
+// (RecoverySets.hpp, docs/REACHABILITY.md).
 //
 //   qrecover-reach --problem NAME [--out FILE] [--threads N] [--precision float|double]
 //                  [--scheme first|eno2|weno5] [--dissipation global|local] [--rk 1|2|3]
 //                  [--cfl X] [--horizon T] [--converge RATE] [--list]
+//   qrecover-reach --config FILE [--out TABLE] [--png FILE] [--no-idling] [--threads N]
+//       TABLE defaults to the config's reachability.guard_table (relative: next to FILE).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <thread>
 
+#include "config/ConfigLoader.hpp"
 #include "tools/reach/GuardTableWriter.hpp"
 #include "tools/reach/Problems.hpp"
+#include "tools/reach/RecoverySets.hpp"
 
 namespace {
 
@@ -25,6 +32,9 @@ struct Options {
   bool single = true;
   SolverOptions solver;
   double horizon = 0.0;
+  std::string config;  // --config: the recovery sets of this qrecoverd.toml
+  std::string png;
+  bool idling = true;
 };
 
 [[noreturn]] void usage(const std::string& error) {
@@ -33,7 +43,9 @@ struct Options {
                "usage: qrecover-reach --problem NAME [--out FILE] [--threads N] "
                "[--precision float|double] [--scheme first|eno2|weno5] "
                "[--dissipation global|local] [--rk 1|2|3] [--cfl X] [--horizon T] "
-               "[--converge RATE] | --list\n",
+               "[--converge RATE] | --list\n"
+               "       qrecover-reach --config FILE [--out TABLE] [--png FILE] [--no-idling] "
+               "[--threads N]\n",
                error.c_str());
   std::exit(2);
 }
@@ -58,6 +70,12 @@ Options parse(int argc, char** argv) {
         std::printf("%s\n", name);
       }
       std::exit(0);
+    } else if (arg == "--config" && has) {
+      o.config = argv[++i];
+    } else if (arg == "--png" && has) {
+      o.png = argv[++i];
+    } else if (arg == "--no-idling") {
+      o.idling = false;
     } else if (arg == "--problem" && has) {
       o.problem = argv[++i];
     } else if (arg == "--out" && has) {
@@ -103,8 +121,8 @@ Options parse(int argc, char** argv) {
       usage("unexpected argument " + arg);
     }
   }
-  if (o.problem.empty()) {
-    usage("--problem is required (--list names them)");
+  if (o.problem.empty() == o.config.empty()) {
+    usage("one of --problem (--list names them) or --config is required");
   }
   o.solver.threads = o.threads;
   return o;
@@ -142,11 +160,41 @@ int run(const Options& o) {
   return EXIT_SUCCESS;
 }
 
+int runRecovery(const Options& o) {
+  const qrecover::config::LoadResult loaded = qrecover::config::loadFile(o.config);
+  if (!loaded.ok()) {
+    for (const auto& error : loaded.errors) {
+      std::fprintf(stderr, "%s\n", error.toString().c_str());
+    }
+    return EXIT_FAILURE;
+  }
+  const qrecover::config::Config& config = *loaded.config;
+  std::string out = o.out;
+  if (out.empty()) {
+    const std::filesystem::path table(config.reachability.guard_table);
+    out = (table.is_absolute() ? table : std::filesystem::path(o.config).parent_path() / table)
+              .string();
+  }
+  std::printf("recovery sets of %s, %zu thread(s)\n", o.config.c_str(), o.threads);
+  const RecoverySets sets = computeRecoverySets(config, o.threads, o.idling);
+  std::printf("%s", describeRecoverySets(sets).c_str());
+  writeGuardTableFile(out, sets.table);
+  std::printf("wrote %s (%zu bytes)\n", out.c_str(), sets.table.size());
+  if (!o.png.empty()) {
+    writePng(o.png, plotRecoverySets(sets, 3));
+    std::printf("wrote %s\n", o.png.c_str());
+  }
+  return EXIT_SUCCESS;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
     const Options o = parse(argc, argv);
+    if (!o.config.empty()) {
+      return runRecovery(o);
+    }
     return o.single ? run<float>(o) : run<double>(o);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "qrecover-reach: %s\n", error.what());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "can/esc/EscLinkFromConfig.hpp"
 #include "tools/plant/PrescribedMotion.hpp"
@@ -35,6 +36,23 @@ plant::Scenario ClosedLoopSim::withImuOf(const config::Config& config, plant::Sc
   return scenario;
 }
 
+std::unique_ptr<control::GuardTable> ClosedLoopSim::recoveryGuardFor(const config::Config& config) {
+  if (!config.recovery.enabled) {
+    return nullptr;
+  }
+  daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config, {});
+  if (!load.table) {
+    throw std::runtime_error(load.error);
+  }
+  return std::move(load.table);
+}
+
+daemon::LoopCoreConfig ClosedLoopSim::withGuard(daemon::LoopCoreConfig core,
+                                                const control::ReachabilityGuard* guard) {
+  core.guard = guard;
+  return core;
+}
+
 ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario& scenario,
                              RecordObserver observer, double hold_s, std::int64_t start_ns)
     : config_(config),
@@ -51,7 +69,9 @@ ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario
       link_(loop_port_, can::escLinkConfigFrom(config)),
       imu_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
       sink_(std::move(observer)),
-      core_(daemon::loopCoreConfigFrom(config), clock_, imu_, link_, commands_, sink_) {
+      guard_(recoveryGuardFor(config)),
+      core_(withGuard(daemon::loopCoreConfigFrom(config), guard_.get()), clock_, imu_, link_,
+            commands_, sink_) {
   bus_.setTime(start_ns);
 }
 

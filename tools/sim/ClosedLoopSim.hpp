@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 
 #include "can/esc/EscLink.hpp"
 #include "can/memory/MemoryCanBus.hpp"
@@ -23,6 +24,7 @@
 #include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/core/Ports.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/rt/SpscRing.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/VehicleEmulator.hpp"
@@ -76,6 +78,13 @@ class ClosedLoopSim {
     RecordObserver observer_;
   };
 
+  /// The config's recovery guard table (loadRecoveryGuard, the shipped one for the embedded
+  /// defaults), null when recovery is off; throws std::runtime_error with the loader's message
+  /// if the table is missing, corrupted or computed for other parameters.
+  static std::unique_ptr<control::GuardTable> recoveryGuardFor(const config::Config& config);
+  static daemon::LoopCoreConfig withGuard(daemon::LoopCoreConfig core,
+                                          const control::ReachabilityGuard* guard);
+
   /// The config with the scenario's IMU mounting and rate applied to the plant's IMU.
   static plant::Scenario withImuOf(const config::Config& config, plant::Scenario scenario);
 
@@ -93,6 +102,7 @@ class ClosedLoopSim {
   daemon::ImuPipeline imu_;
   rt::SpscRing<daemon::Command> commands_{64};
   ObserverSink sink_;
+  std::unique_ptr<control::GuardTable> guard_;
   daemon::LoopCore core_;
 };
 

@@ -61,7 +61,13 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
     }
     const double t = static_cast<double>(r.event.time_ns - start_ns) * 1e-9;
     if (r.event.kind == daemon::EventKind::kModeChanged) {
-      raw_modes.push_back({t, ModeStep{0.0, r.event.mode_to, r.event.mode_cause}});
+      const plant::RigidBodyState& truth = sim_ptr->quadrotor().state();
+      raw_modes.push_back({t, ModeStep{.time_s = 0.0,
+                                       .to = r.event.mode_to,
+                                       .cause = r.event.mode_cause,
+                                       .guard_value = r.event.peak_m_s2,
+                                       .truth = control::tiltCoordinates(truth.q_world_from_body,
+                                                                         truth.rate_rad_s)}});
     } else if (r.event.kind == daemon::EventKind::kCollision && collision_event_s < 0.0) {
       collision_event_s = t;
     }

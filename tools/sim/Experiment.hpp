@@ -33,6 +33,10 @@ struct ModeStep {
   double time_s = 0.0;  ///< since the impact (negative: before it) [s]
   control::FlightMode to = control::FlightMode::kNormal;
   control::ModeCause cause = control::ModeCause::kNone;
+  /// The guard's value the loop saw at an IDLING -> RECOVERY transition (<= 0: inside), else 0.
+  double guard_value = 0.0;
+  /// The plant's true state at the transition, in the guard's tilt coordinates.
+  control::GuardState truth{};
 };
 
 struct ExperimentResult {
