@@ -191,7 +191,9 @@ void DdsPublisher::onCycle(const daemon::CycleRecord& record) {
 
   if (record.time_ns >= lite_due_ns_) {
     toCycleMsg(record, lite_);
-    if (dds_write(lite_writer_, &lite_) == DDS_RETCODE_OK) {
+    if (matchedReaders(lite_writer_) == 0) {
+      // nobody to send it to (see writeState)
+    } else if (dds_write(lite_writer_, &lite_) == DDS_RETCODE_OK) {
       ++counters_.lite_samples_written;
     } else {
       ++counters_.lite_write_failures;
@@ -218,7 +220,11 @@ void DdsPublisher::onEvent(const daemon::EventRecord& record) {
 
 void DdsPublisher::writeState() {
   state_.batch_seq = batch_seq_++;
-  if (dds_write(state_writer_, &state_) == DDS_RETCODE_OK) {
+  // A best-effort, volatile sample nobody reads is gone anyway: not serialising it keeps an
+  // unwatched daemon's telemetry thread (and the CPU the loop shares it with) nearly idle.
+  if (matchedReaders(state_writer_) == 0) {
+    ++counters_.state_samples_unread;
+  } else if (dds_write(state_writer_, &state_) == DDS_RETCODE_OK) {
     ++counters_.state_samples_written;
   } else {
     ++counters_.state_write_failures;

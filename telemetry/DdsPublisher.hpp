@@ -50,6 +50,7 @@ struct DdsPublisherCounters {
   std::uint64_t events_received = 0;
   std::uint64_t ring_dropped_cycles = 0;
   std::uint64_t state_samples_written = 0;
+  std::uint64_t state_samples_unread = 0;  ///< not written: no reader matched (best effort)
   std::uint64_t state_write_failures = 0;
   std::uint64_t state_cycles_unsent = 0;
   std::uint64_t lite_samples_written = 0;
