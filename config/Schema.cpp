@@ -37,7 +37,14 @@ const std::vector<SectionSpec>& sections() {
       {"recovery",
        "The collision-recovery strategy of the paper: detection, the hybrid modes (COLLISION,\n"
        "IDLING, RECOVERY) and the recovery controller's gains and limits."},
+      {"reachability",
+       "The Hamilton-Jacobi guard of the IDLING to RECOVERY switch: the table qrecover-reach\n"
+       "computes from this file (its [airframe], [esc], [control], [recovery] and this\n"
+       "section) and how. The daemon refuses to start on a table computed for other values."},
       {"command", "The local control socket."},
+      {"dds",
+       "Telemetry over Cyclone DDS: topics rt/qrecover/state, state_lite, event, health and\n"
+       "info (docs/TELEMETRY.md), published by the telemetry thread, never by the loop."},
   };
   return kSections;
 }
@@ -223,6 +230,29 @@ const std::vector<KeySpec>& schema() {
        "Roll and pitch rate limit while recovering (above normal flight's).",
        bind<&Config::recovery, &Recovery::rate_limit_deg_s>()},
 
+      // [reachability]
+      {"reachability", "guard_table", "", StringRule{1, 255}, stringValue("guard_recovery.qrt"),
+       "Guard table file; a relative path is looked up next to this file, then in the shipped set.",
+       bind<&Config::reachability, &Reachability::guard_table>()},
+      {"reachability", "horizon_s", "s", FloatRange{0.1, 3.0}, floatValue(1.0),
+       "Recovery capture set: states that reach the recovery target set within this.",
+       bind<&Config::reachability, &Reachability::horizon_s>()},
+      {"reachability", "tilt_nodes", "", IntegerRange{36, 720}, integerValue(180),
+       "Grid nodes over the full turn of tilt (periodic, -180 to 180 deg).",
+       bind<&Config::reachability, &Reachability::tilt_nodes>()},
+      {"reachability", "rate_nodes", "", IntegerRange{21, 1001}, integerValue(241),
+       "Grid nodes of the body-rate axis, from -rate_max_deg_s to rate_max_deg_s.",
+       bind<&Config::reachability, &Reachability::rate_nodes>()},
+      {"reachability", "rate_max_deg_s", "deg/s", FloatRange{100.0, 3000.0}, floatValue(1000.0),
+       "Edge of the grid's rate axis; a faster state counts as outside the set.",
+       bind<&Config::reachability, &Reachability::rate_max_deg_s>()},
+      {"reachability", "torque_error", "", FloatRange{0.0, 0.9}, floatValue(0.3),
+       "Disturbance: relative error of the delivered torque (thrust map, inertia, motor lag).",
+       bind<&Config::reachability, &Reachability::torque_error>()},
+      {"reachability", "disturbance_torque_n_m", "N m", FloatRange{0.0, 1.0}, floatValue(0.005),
+       "Disturbance: torque bound on top (centre-of-mass offset, rotor mismatch, drag).",
+       bind<&Config::reachability, &Reachability::disturbance_torque_n_m>()},
+
       // [command]
       {"command", "socket_path", "",
        StringRule{.min_length = 2, .max_length = 107, .absolute_path = true},
@@ -235,6 +265,29 @@ const std::vector<KeySpec>& schema() {
       {"command", "setpoint_timeout_ms", "ms", IntegerRange{20, 5000}, integerValue(200),
        "A setpoint older than this counts as lost.",
        bind<&Config::command, &Command::setpoint_timeout_ms>()},
+
+      // [dds]
+      {"dds", "enabled", "", AnyBoolean{}, booleanValue(true),
+       "Publish telemetry over DDS; false: no DDS participant at all.",
+       bind<&Config::dds, &Dds::enabled>()},
+      {"dds", "domain_id", "", IntegerRange{0, 232}, integerValue(0),
+       "DDS domain id (ROS_DOMAIN_ID's meaning; 232 is the largest RTPS allows on UDP).",
+       bind<&Config::dds, &Dds::domain_id>()},
+      {"dds", "interface", "", StringRule{0, 15}, stringValue("lo"),
+       "Network interface of DDS; \"lo\" keeps it on this host; empty: CYCLONEDDS_URI decides.",
+       bind<&Config::dds, &Dds::interface>()},
+      {"dds", "state_batch", "cycles", IntegerRange{1, 50}, integerValue(10),
+       "Loop cycles per rt/qrecover/state sample (10 at 1 kHz: 100 samples/s).",
+       bind<&Config::dds, &Dds::state_batch>()},
+      {"dds", "lite_rate_hz", "Hz", IntegerRange{1, 200}, integerValue(50),
+       "Rate of rt/qrecover/state_lite, one cycle per sample (dashboards over Wi-Fi).",
+       bind<&Config::dds, &Dds::lite_rate_hz>()},
+      {"dds", "health_rate_hz", "Hz", IntegerRange{1, 50}, integerValue(10),
+       "Rate of rt/qrecover/health (loop timing, fault and loss counters).",
+       bind<&Config::dds, &Dds::health_rate_hz>()},
+      {"dds", "event_history", "events", IntegerRange{16, 65536}, integerValue(4096),
+       "Events the publisher keeps for readers that join late (transient-local depth).",
+       bind<&Config::dds, &Dds::event_history>()},
   };
   return kSchema;
 }
