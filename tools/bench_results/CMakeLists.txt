@@ -35,4 +35,4 @@ target_link_libraries(qrecover-estimator-bench PRIVATE qrecover_bench_results qr
 add_executable(qrecover-control-bench control_bench.cpp)
 qrecover_target_defaults(qrecover-control-bench)
 target_link_libraries(qrecover-control-bench PRIVATE
-  qrecover_bench_results qrecover_control qrecover_estimation)
+  qrecover_bench_results qrecover_control qrecover_estimation qrecover_loop_core)

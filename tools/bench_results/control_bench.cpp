@@ -2,7 +2,10 @@
 // bench/results.json (benchmark "recovery_control_step"):
 //
 //   detector_ns_per_sample   CollisionDetector::update for one IMU sample
-//   modes_ns_per_step        FlightModes::step with the tilt coordinates of the attitude
+//   modes_ns_per_step        FlightModes::step with the tilt coordinates of the attitude, the
+//                            shipped guard table as its IDLING -> RECOVERY guard
+//   guard_lookup_ns          GuardTable::value alone (both axes, bilinear): benchmark
+//                            "recovery_guard_lookup"
 //   controller_ns_per_step   AttitudeThrustController::step in RECOVERY: attitude (eq. 13-16),
 //                            rate (eq. 17), collective cut, allocation, motor model
 //   control_step_ns          the three together: what one 1 kHz cycle spends deciding the motors
@@ -22,6 +25,7 @@
 
 #include "control/AttitudeThrustController.hpp"
 #include "control/FlightModes.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "estimation/CollisionDetector.hpp"
 #include "tools/bench_results/BenchSupport.hpp"
 #include "tools/bench_results/BuildPaths.hpp"
@@ -74,8 +78,8 @@ double detectorNs(const std::vector<Input>& table, std::uint64_t steps) {
   return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
 }
 
-double modesNs(const std::vector<Input>& table, std::uint64_t steps) {
-  const qrecover::control::IdlingTargetBox guard;
+double modesNs(const std::vector<Input>& table, const qrecover::control::ReachabilityGuard& guard,
+               std::uint64_t steps) {
   qrecover::control::FlightModes modes({}, guard);
   const auto start = BenchClock::now();
   for (std::uint64_t k = 0; k < steps; ++k) {
@@ -87,6 +91,15 @@ double modesNs(const std::vector<Input>& table, std::uint64_t steps) {
                      .contact_active = hit,
                      .strong_collision = true,
                      .state = qrecover::control::tiltCoordinates(in.q, in.rate)}));
+  }
+  return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
+}
+
+double guardNs(const std::vector<qrecover::control::GuardState>& states,
+               const qrecover::control::ReachabilityGuard& guard, std::uint64_t steps) {
+  const auto start = BenchClock::now();
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    keep(guard.value(states[k % kTableSize]));
   }
   return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
 }
@@ -138,9 +151,22 @@ int main(int argc, char** argv) {
     }
   }
   const std::vector<Input> table = makeTable();
+  const qrecover::daemon::RecoveryGuardLoad guard =
+      qrecover::daemon::loadRecoveryGuard(qrecover::config::defaults(), {});
+  if (!guard.table) {
+    std::fprintf(stderr, "qrecover-control-bench: %s\n", guard.error.c_str());
+    return EXIT_FAILURE;
+  }
+  // Tumbling states: rates up to 8 rad/s and every tilt, inside and outside the set.
+  std::vector<qrecover::control::GuardState> states;
+  for (const Input& in : table) {
+    states.push_back(qrecover::control::tiltCoordinates(in.q, in.rate));
+  }
+  const double lookup = medianOfRuns(runs, [&] { return guardNs(states, *guard.table, steps); });
+  std::printf("guard table lookup:   %8.1f ns/evaluation\n", lookup);
   const double detector = medianOfRuns(runs, [&] { return detectorNs(table, steps); });
   std::printf("collision detector:   %8.1f ns/sample\n", detector);
-  const double modes = medianOfRuns(runs, [&] { return modesNs(table, steps); });
+  const double modes = medianOfRuns(runs, [&] { return modesNs(table, *guard.table, steps); });
   std::printf("flight modes:         %8.1f ns/step\n", modes);
   const double controller = medianOfRuns(runs, [&] { return controllerNs(table, steps); });
   std::printf("controller (RECOVERY):%8.1f ns/step\n", controller);
@@ -160,6 +186,7 @@ int main(int argc, char** argv) {
     results.record(kBenchmark, "modes_ns_per_step", "ns", rounded(modes));
     results.record(kBenchmark, "controller_ns_per_step", "ns", rounded(controller));
     results.record(kBenchmark, "control_step_ns", "ns", rounded(total));
+    results.record("recovery_guard_lookup", "guard_lookup_ns", "ns", rounded(lookup));
     results.save();
     std::printf("recorded in %s\n", results.path().c_str());
   } catch (const std::exception& error) {

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstddef>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/reach/Problems.hpp"
@@ -60,19 +62,31 @@ inline double idlingTargetLevel(double tilt, double rate, const IdlingTarget& t)
          1.0;
 }
 
+namespace detail {
+/// A capture tube on the tilt-rate grid with target {level(theta, omega) <= 0}.
+template <class Real, class Level>
+ProblemSetup<Real> tiltRateTube(std::string name, std::string system, const RecoveryGrid& grid,
+                                std::unique_ptr<Dynamics<Real>> dynamics, double horizon_s,
+                                Level level) {
+  auto setup = makeSetup<Real>(std::move(name), std::move(system), recoveryDimensions(grid),
+                               std::move(dynamics));
+  setup.problem.roles = Roles::capture();
+  setup.problem.kind = SetKind::kReachableTube;
+  setup.problem.horizon_s = horizon_s;
+  setup.problem.target =
+      setup.grid->template sample<Real>([&level](const auto& x) { return level(x[0], x[1]); });
+  return setup;
+}
+}  // namespace detail
+
 template <class Real>
 ProblemSetup<Real> recoveryCapture(const systems::RecoveryAxisParams& axis,
                                    const RecoveryGrid& grid, const RecoveryTarget& target,
                                    double horizon_s) {
-  auto setup =
-      detail::makeSetup<Real>("recovery_capture", "recovery_axis", recoveryDimensions(grid),
-                              std::make_unique<systems::RecoveryAxis<Real>>(axis));
-  setup.problem.roles = Roles::capture();
-  setup.problem.kind = SetKind::kReachableTube;
-  setup.problem.horizon_s = horizon_s;
-  setup.problem.target = setup.grid->template sample<Real>(
-      [&target](const auto& x) { return recoveryTargetLevel(x[0], x[1], target); });
-  return setup;
+  return detail::tiltRateTube<Real>(
+      "recovery_capture", "recovery_axis", grid,
+      std::make_unique<systems::RecoveryAxis<Real>>(axis), horizon_s,
+      [&target](double tilt, double rate) { return recoveryTargetLevel(tilt, rate, target); });
 }
 
 /// IDLING: theta' = omega, omega' = d, |d| <= disturbance_accel (the controller is off, the
@@ -80,15 +94,12 @@ ProblemSetup<Real> recoveryCapture(const systems::RecoveryAxisParams& axis,
 template <class Real>
 ProblemSetup<Real> idlingReach(double disturbance_accel_rad_s2, const RecoveryGrid& grid,
                                const IdlingTarget& target, double horizon_s) {
-  auto setup = detail::makeSetup<Real>("idling_reach", "free_rotation", recoveryDimensions(grid),
-                                       std::make_unique<systems::DoubleIntegrator<Real>>(
-                                           Real(0), static_cast<Real>(disturbance_accel_rad_s2)));
-  setup.problem.roles = Roles::capture();
-  setup.problem.kind = SetKind::kReachableTube;
-  setup.problem.horizon_s = horizon_s;
-  setup.problem.target = setup.grid->template sample<Real>(
-      [&target](const auto& x) { return idlingTargetLevel(x[0], x[1], target); });
-  return setup;
+  return detail::tiltRateTube<Real>("idling_reach", "free_rotation", grid,
+                                    std::make_unique<systems::DoubleIntegrator<Real>>(
+                                        Real(0), static_cast<Real>(disturbance_accel_rad_s2)),
+                                    horizon_s, [&target](double tilt, double rate) {
+                                      return idlingTargetLevel(tilt, rate, target);
+                                    });
 }
 
 /// G(theta_i, omega_j) = V(theta_i + coast omega_j, omega_j), linear in the periodic tilt.
