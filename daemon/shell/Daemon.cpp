@@ -79,6 +79,19 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   const TestFaults& faults = options.faults;
   const sigset_t stop_signals = blockStopSignals();
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
+  // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
+  // or another airframe than this config, and the daemon does not start (it could not arm).
+  // Checked first, before any device is opened.
+  LoopCoreConfig core_config = loopCoreConfigFrom(config);
+  RecoveryGuardLoad guard;
+  if (config.recovery.enabled) {
+    guard = loadRecoveryGuard(config, options.config_path);
+    if (!guard.table) {
+      logMessage(LOG_ERR, guard.error + "; refusing to start");
+      return 1;
+    }
+    core_config.guard = guard.table.get();
+  }
   const RealtimeStatus memory = lockProcessMemory(rt_options);
   if (!memory.ok) {
     logMessage(LOG_ERR, "cannot lock memory (" + memory.message +
@@ -123,18 +136,6 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   rt::SpscRing<Record> records(config.loop.ring_capacity);
   RingSink sink(records);
   MonotonicClock clock;
-  // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
-  // or another airframe than this config, and the daemon does not start (it could not arm).
-  LoopCoreConfig core_config = loopCoreConfigFrom(config);
-  RecoveryGuardLoad guard;
-  if (config.recovery.enabled) {
-    guard = loadRecoveryGuard(config, options.config_path);
-    if (!guard.table) {
-      logMessage(LOG_ERR, guard.error + "; refusing to start");
-      return 1;
-    }
-    core_config.guard = guard.table.get();
-  }
   LoopCore core(core_config, clock, imu, esc, commands, sink);
 
   const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;
