@@ -42,6 +42,7 @@ void LoopHealth::fillAndRestartWindow(HealthMsg& out) noexcept {
   out.mode = static_cast<std::uint8_t>(latest_.mode);
   out.imu_status = static_cast<std::uint8_t>(latest_.imu_status);
   out.esc_stale_mask = latest_.esc_stale_mask;
+  out.esc_error_mask = latest_.esc_error_mask;
   out.window_cycles = window_cycles_;
   out.period_min_ns = period_min_ns_;
   out.period_max_ns = period_max_ns_;

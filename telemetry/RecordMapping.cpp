@@ -47,6 +47,7 @@ void toCycleMsg(const daemon::CycleRecord& r, CycleMsg& out) noexcept {
   copyArray(r.command, out.motor_command);
   copyArray(r.esc_rpm, out.esc_rpm);
   out.esc_stale_mask = r.esc_stale_mask;
+  out.esc_error_mask = r.esc_error_mask;
   out.battery_voltage_v = r.battery_voltage_v;
 }
 
