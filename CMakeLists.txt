@@ -16,6 +16,7 @@ endif()
 
 option(QRECOVER_ASAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QRECOVER_TSAN "Build with ThreadSanitizer" OFF)
+option(QRECOVER_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(QRECOVER_BUILD_TESTS "Build the tests" ON)
 
 include(cmake/Warnings.cmake)

@@ -12,6 +12,9 @@ template <typename... Handlers>
 struct Overloaded : Handlers... {
   using Handlers::operator()...;
 };
+// C++20 deduces this for aggregates; clang 14 (the fuzz build) still needs the guide.
+template <typename... Handlers>
+Overloaded(Handlers...) -> Overloaded<Handlers...>;
 
 std::string lengthRange(const StringRule& rule) {
   return std::to_string(rule.min_length) + ".." + std::to_string(rule.max_length) + " characters";

@@ -53,9 +53,13 @@ bool checkHeader(const GuardTableHeader& h, std::size_t size, std::string_view s
                 "size " + std::to_string(size) + " bytes, the header says " +
                     std::to_string(sizeof(GuardTableHeader) + h.payloadBytes));
   }
+  // Node counts are bounded before they are multiplied: the product must not wrap around.
+  constexpr std::uint64_t kMaxNodesPerAxis = 1U << 20;
   if (h.dims != 2 || h.periodicMask != 1U || h.nodes[0] < 4 || h.nodes[1] < 2 ||
+      h.nodes[0] > kMaxNodesPerAxis || h.nodes[1] > kMaxNodesPerAxis ||
       std::abs(h.min[0] + std::numbers::pi) > 1e-9 ||
-      std::abs(h.max[0] - std::numbers::pi) > 1e-9 || !(h.max[1] > h.min[1])) {
+      std::abs(h.max[0] - std::numbers::pi) > 1e-9 || !std::isfinite(h.min[1]) ||
+      !std::isfinite(h.max[1]) || !(h.max[1] > h.min[1])) {
     return fail(error, source,
                 "not a per-axis tilt table (2-D, tilt periodic over [-pi, pi), then the rate)");
   }
@@ -140,10 +144,20 @@ std::optional<GuardTable> GuardTable::parse(std::span<const std::byte> bytes,
     for (std::size_t n = 0; n < count; ++n) {
       float v = 0.0F;
       std::memcpy(&v, payload + n * sizeof v, sizeof v);
-      table.values_[n] = v;
+      table.values_[n] = static_cast<double>(v);
     }
   } else {
     std::memcpy(table.values_.data(), payload, count * sizeof(double));
+  }
+  // A NaN would make every comparison with it false (the guard never holds, silently); an
+  // infinity would poison the interpolation. Neither comes out of a solve that went right.
+  for (std::size_t n = 0; n < count; ++n) {
+    if (!std::isfinite(table.values_[n])) {
+      fail(error, source,
+           "value " + number(table.values_[n]) + " at node " + std::to_string(n) +
+               " is not finite (the solve diverged, or the file was altered and re-sealed)");
+      return std::nullopt;
+    }
   }
   table.tilt_min_ = h.min[0];
   table.tilt_step_ = (h.max[0] - h.min[0]) / static_cast<double>(table.tilt_nodes_);

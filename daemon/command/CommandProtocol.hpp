@@ -74,7 +74,8 @@ struct ParseResult {
 /// `line` is one line without its '\n'. Never throws for any input.
 ParseResult parseRequest(std::string_view line);
 
-/// The request line for a setpoint; floats printed so that they parse back exactly.
+/// The request line for a setpoint; floats printed so that they parse back exactly (the parser
+/// then re-normalises the quaternion, which may move a component by a float ulp).
 std::string formatSetpoint(const std::array<float, 4>& attitude_wxyz, float collective_thrust);
 
 /// Attitude from Z-Y-X Euler angles in degrees (yaw, then pitch, then roll), world from body.

@@ -20,7 +20,8 @@ Eigen::Vector3d vectorOf(const std::array<double, 3>& values) noexcept {
   return {values[0], values[1], values[2]};
 }
 Eigen::Vector3d vectorOf(const std::array<float, 3>& values) noexcept {
-  return {double{values[0]}, double{values[1]}, double{values[2]}};
+  return {static_cast<double>(values[0]), static_cast<double>(values[1]),
+          static_cast<double>(values[2])};
 }
 
 }  // namespace

@@ -303,7 +303,7 @@ double LoopCore::readBatteryVoltageV() const noexcept {
   for (std::size_t motor = 0; motor < can::kMotorCount; ++motor) {
     const can::EscReport& report = esc_.report(motor);
     if (report.status_seen && report.voltage_v > 0.0F) {
-      sum += double{report.voltage_v};
+      sum += static_cast<double>(report.voltage_v);
       ++count;
     }
   }
@@ -347,9 +347,10 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
       case control::FlightMode::kNormal:
         if (flying_ && imu.status == ImuStatus::kReady) {
           const Setpoint& s = setpoint_stream_.current();
-          const Eigen::Quaterniond q(s.attitude_wxyz[0], s.attitude_wxyz[1], s.attitude_wxyz[2],
-                                     s.attitude_wxyz[3]);
-          const double collective_n = double{s.collective_thrust} * 4.0 *
+          const Eigen::Quaterniond q(
+              static_cast<double>(s.attitude_wxyz[0]), static_cast<double>(s.attitude_wxyz[1]),
+              static_cast<double>(s.attitude_wxyz[2]), static_cast<double>(s.attitude_wxyz[3]));
+          const double collective_n = static_cast<double>(s.collective_thrust) * 4.0 *
                                       config_.controller.airframe.max_thrust_per_motor_n;
           runController(q.normalized(), collective_n, control::ControlProfile::kNormal, now_ns);
         } else {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -130,6 +131,51 @@ TEST(GuardTable, RefusesACorruptedPayloadOrHeader) {
   EXPECT_NE(parseError(bytes, kParams).find("magic"), std::string::npos);
   bytes.resize(100);
   EXPECT_NE(parseError(bytes, kParams).find("shorter"), std::string::npos);
+}
+
+// Rewrites both checksums after an edit: what a file altered on purpose (or a solver bug) looks
+// like, so that the checks behind the checksums are what refuses it.
+void reseal(std::vector<std::byte>& bytes) {
+  GuardTableHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  h.payloadChecksum = fnv1a64(bytes.data() + sizeof h, bytes.size() - sizeof h);
+  h.headerChecksum = guardHeaderChecksum(h);
+  std::memcpy(bytes.data(), &h, sizeof h);
+}
+
+template <typename Edit>
+std::vector<std::byte> editedHeader(Edit edit) {
+  auto bytes = makeTable(kParams);
+  GuardTableHeader h;
+  std::memcpy(&h, bytes.data(), sizeof h);
+  edit(h);
+  std::memcpy(bytes.data(), &h, sizeof h);
+  reseal(bytes);
+  return bytes;
+}
+
+// Found by tests/fuzz/fuzz_guard_table: a sealed table with a NaN value was accepted, and its
+// lookup returned NaN (for which "value <= 0" is false: a guard that silently never holds).
+TEST(GuardTable, RefusesNonFiniteValuesAndBoundsAndWrappingNodeCountsEvenWhenSealed) {
+  auto bytes = makeTable(kParams);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::memcpy(bytes.data() + sizeof(GuardTableHeader) + 8 * 17, &nan, sizeof nan);
+  reseal(bytes);
+  EXPECT_NE(parseError(bytes, kParams).find("node 17 is not finite"), std::string::npos);
+
+  bytes = editedHeader(
+      [](GuardTableHeader& h) { h.min[1] = -std::numeric_limits<double>::infinity(); });
+  EXPECT_NE(parseError(bytes, kParams).find("not a per-axis tilt table"), std::string::npos);
+
+  // 2^33 x 2^31 nodes of 8 bytes wrap around to a payload of 0 bytes.
+  bytes = editedHeader([](GuardTableHeader& h) {
+    h.nodes[0] = 1ULL << 33;
+    h.nodes[1] = 1ULL << 31;
+    h.payloadBytes = h.nodes[0] * h.nodes[1] * 8;
+  });
+  bytes.resize(sizeof(GuardTableHeader));
+  reseal(bytes);
+  EXPECT_NE(parseError(bytes, kParams).find("not a per-axis tilt table"), std::string::npos);
 }
 
 TEST(GuardTable, RefusesOtherParametersNamingBothValuesAndTheFile) {

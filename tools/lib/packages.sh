@@ -7,6 +7,8 @@ QRECOVER_BUILD_PACKAGES=(
   libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev libfuse3-dev
   cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev
 )
+# The fuzz targets (tools/fuzz): libFuzzer comes with clang's compiler-rt.
+QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 # The test VM (tools/vm-run) and what runs inside it.
 QRECOVER_VM_PACKAGES=(
   qemu-system-x86 busybox-static cpio kmod systemd
