@@ -101,6 +101,9 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   if (!memory.warning.empty()) {
     logMessage(LOG_WARNING, memory.warning);
   }
+  if (const std::string latency = holdCpuWakeupLatency(0); !latency.empty()) {
+    logMessage(LOG_WARNING, latency);
+  }
 
   std::string error;
   auto transport = can::SocketCanTransport::open(config.can.interface, {}, &error);

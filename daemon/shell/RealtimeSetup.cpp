@@ -1,10 +1,12 @@
 #include "daemon/shell/RealtimeSetup.hpp"
 
+#include <fcntl.h>
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
@@ -71,6 +73,20 @@ RealtimeStatus lockProcessMemory(const RealtimeOptions& options) {
   }
   status.ok = status.memory_locked || options.allow_non_realtime;
   return status;
+}
+
+std::string holdCpuWakeupLatency(std::int32_t microseconds) {
+  // The request holds while the descriptor is open; it is never closed (the process's exit does).
+  const int fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    return describe("/dev/cpu_dma_latency", errno) + ": CPU wake-up latency not held";
+  }
+  if (write(fd, &microseconds, sizeof microseconds) != static_cast<ssize_t>(sizeof microseconds)) {
+    const int error = errno;
+    close(fd);
+    return describe("writing /dev/cpu_dma_latency", error);
+  }
+  return "";
 }
 
 RealtimeStatus makeThreadRealtime(const RealtimeOptions& options) {

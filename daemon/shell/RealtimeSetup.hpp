@@ -2,6 +2,7 @@
 // Puts the calling thread into real-time shape before its loop starts:
 // SCHED_FIFO at the configured priority, pinned to a CPU, all memory locked,
 // stack and heap prefaulted so that the loop takes no page fault later.
+#include <cstdint>
 #include <string>
 
 namespace qrecover::daemon {
@@ -27,6 +28,12 @@ struct RealtimeStatus {
 /// Locks memory, turns transparent huge pages off and tunes malloc for the whole process (call
 /// once, early). Warns when the kernel may still move locked pages (memory compaction).
 RealtimeStatus lockProcessMemory(const RealtimeOptions& options);
+
+/// Asks the kernel's PM QoS for a CPU wake-up latency of `microseconds` (0: no deep C-states) for
+/// as long as the process lives, by holding /dev/cpu_dma_latency open: an idle loop CPU in a deep
+/// sleep state takes tens to hundreds of microseconds to wake for the next period. Returns "" or
+/// what failed, for the journal (a missing device is not fatal: VMs and containers lack it).
+std::string holdCpuWakeupLatency(std::int32_t microseconds);
 
 /// Makes the calling thread the real-time one. Without SCHED_FIFO the result
 /// is not ok unless options.allow_non_realtime.

@@ -64,6 +64,12 @@ target_compile_definitions(loop_realtime_vcan_test PRIVATE
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>")
 add_dependencies(loop_realtime_vcan_test qrecover-emu)
 
+# What the shell asks of the kernel (CPU wake-up latency, memory locking) on a Debian kernel.
+qrecover_add_gtest(realtime_setup_vcan_test
+  SOURCES realtime_setup_test.cpp
+  LIBS qrecover_shell
+  LABELS vcan)
+
 # The IMU path end to end: qrecover-emu's ICM-42688-P served as spidev (CUSE) in a prescribed
 # hover, qrecoverd reading it; samples at the ODR, tilt against the emulator's ground truth.
 qrecover_add_gtest(imu_hover_vcan_test
