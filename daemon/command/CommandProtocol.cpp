@@ -45,10 +45,11 @@ Words split(std::string_view line) {
 // An echo of client input in an error reply, short enough to keep the reply readable.
 std::string quoted(std::string_view word) {
   constexpr std::size_t kMaxEcho = 24;
-  if (word.size() > kMaxEcho) {
-    return "'" + std::string(word.substr(0, kMaxEcho)) + "...'";
-  }
-  return "'" + std::string(word) + "'";
+  // Appended, not "'" + std::string: GCC 12 at -O3 (Release) warns a false -Wrestrict on that.
+  std::string echo = "'";
+  echo += word.substr(0, kMaxEcho);
+  echo += word.size() > kMaxEcho ? "...'" : "'";
+  return echo;
 }
 
 std::string formatDouble(double value) {

@@ -16,3 +16,12 @@ qrecover_add_gtest(bench_results_test
 target_compile_definitions(bench_results_test PRIVATE
   QRECOVER_RESULTS_CLI="$<TARGET_FILE:qrecover-results>")
 add_dependencies(bench_results_test qrecover-results)
+
+# qrecover-loop-bench (tools/bench_results/LoopBench.*): a one-second run of the real binary.
+qrecover_add_gtest(loop_bench_test
+  SOURCES LoopBenchTest.cpp
+  LIBS qrecover_loop_bench
+  LABELS unit)
+target_compile_definitions(loop_bench_test PRIVATE
+  QRECOVER_LOOP_BENCH="$<TARGET_FILE:qrecover-loop-bench>")
+add_dependencies(loop_bench_test qrecover-loop-bench)

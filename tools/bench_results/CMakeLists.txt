@@ -36,3 +36,13 @@ add_executable(qrecover-control-bench control_bench.cpp)
 qrecover_target_defaults(qrecover-control-bench)
 target_link_libraries(qrecover-control-bench PRIVATE
   qrecover_bench_results qrecover_control qrecover_estimation qrecover_loop_core)
+
+# qrecoverd's real-time loop on the emulated vehicle in process: wake-up lateness, cycle and stage
+# times (tools/qrecover-bench sets it beside cyclictest).
+add_library(qrecover_loop_bench STATIC LoopBench.cpp)
+qrecover_target_defaults(qrecover_loop_bench)
+target_link_libraries(qrecover_loop_bench PUBLIC qrecover_shell qrecover_sim Threads::Threads)
+
+add_executable(qrecover-loop-bench loop_latency_bench.cpp)
+qrecover_target_defaults(qrecover-loop-bench)
+target_link_libraries(qrecover-loop-bench PRIVATE qrecover_loop_bench qrecover_bench_results)

@@ -1,5 +1,5 @@
 # Debian 12 packages qrecover needs, and an idempotent installer.
-# Sourced by tools/test, tools/demo and tools/vm-run.
+# Sourced by tools/test, tools/demo, tools/vm-run and tools/qrecover-bench.
 
 # Build and unit tests.
 QRECOVER_BUILD_PACKAGES=(
@@ -9,6 +9,8 @@ QRECOVER_BUILD_PACKAGES=(
 )
 # The fuzz targets (tools/fuzz): libFuzzer comes with clang's compiler-rt.
 QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
+# tools/qrecover-bench: cyclictest (the kernel's own wake-up latency) and the load generator.
+QRECOVER_BENCH_PACKAGES=(rt-tests stress-ng)
 # The test VM (tools/vm-run) and what runs inside it.
 QRECOVER_VM_PACKAGES=(
   qemu-system-x86 busybox-static cpio kmod systemd

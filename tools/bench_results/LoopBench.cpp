@@ -1,0 +1,445 @@
+#include "tools/bench_results/LoopBench.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include "can/esc/EscLink.hpp"
+#include "can/esc/EscLinkFromConfig.hpp"
+#include "can/memory/MemoryCanBus.hpp"
+#include "daemon/core/ImuPipeline.hpp"
+#include "daemon/core/LoopCore.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
+#include "daemon/rt/SpscRing.hpp"
+#include "daemon/shell/MonotonicClock.hpp"
+#include "daemon/shell/RealtimeLoop.hpp"
+#include "daemon/shell/RealtimeSetup.hpp"
+#include "daemon/shell/RingSink.hpp"
+#include "tools/emulator/EscBank.hpp"
+#include "tools/emulator/VehicleEmulator.hpp"
+#include "tools/plant/ScenarioPlant.hpp"
+#include "tools/sim/Experiment.hpp"
+
+namespace qrecover::bench {
+namespace {
+
+using daemon::monotonicNowNs;
+
+/// What the timing decorators add up within one cycle [ns].
+struct StageClock {
+  std::int64_t imu_ns = 0;
+  std::int64_t can_send_ns = 0;
+  std::int64_t can_receive_ns = 0;
+  std::int64_t ring_push_ns = 0;
+  void reset() noexcept { *this = {}; }
+};
+
+/// The IMU stage (driver, estimator, detector), less the records it pushes meanwhile.
+class TimedImu final : public daemon::ImuSource {
+ public:
+  TimedImu(daemon::ImuSource& inner, StageClock& clock) noexcept : inner_(inner), clock_(clock) {}
+  void update(std::int64_t now_ns, daemon::OutputSink& sink) noexcept override {
+    const std::int64_t pushes_before = clock_.ring_push_ns;
+    const std::int64_t start = monotonicNowNs();
+    inner_.update(now_ns, sink);
+    clock_.imu_ns += monotonicNowNs() - start - (clock_.ring_push_ns - pushes_before);
+  }
+  void setFlightContext(double expected_thrust_n, bool accelerometer_untrusted) noexcept override {
+    inner_.setFlightContext(expected_thrust_n, accelerometer_untrusted);
+  }
+  [[nodiscard]] const daemon::ImuView& view() const noexcept override { return inner_.view(); }
+
+ private:
+  daemon::ImuSource& inner_;
+  StageClock& clock_;
+};
+
+/// The EscLink's transport: every CAN send and receive of the core.
+class TimedTransport final : public can::CanTransport {
+ public:
+  TimedTransport(can::CanTransport& inner, StageClock& clock) noexcept
+      : inner_(inner), clock_(clock) {}
+  can::SendResult send(const can::CanFrame& frame) noexcept override {
+    const std::int64_t start = monotonicNowNs();
+    const can::SendResult result = inner_.send(frame);
+    clock_.can_send_ns += monotonicNowNs() - start;
+    return result;
+  }
+  bool receive(can::CanFrame& frame) noexcept override {
+    const std::int64_t start = monotonicNowNs();
+    const bool got = inner_.receive(frame);
+    clock_.can_receive_ns += monotonicNowNs() - start;
+    return got;
+  }
+  [[nodiscard]] const can::TransportCounters& counters() const noexcept override {
+    return inner_.counters();
+  }
+
+ private:
+  can::CanTransport& inner_;
+  StageClock& clock_;
+};
+
+/// The records' way into the SPSC ring, as the daemon's RingSink.
+class TimedSink final : public daemon::OutputSink {
+ public:
+  TimedSink(daemon::OutputSink& inner, StageClock& clock) noexcept : inner_(inner), clock_(clock) {}
+  void publish(const daemon::Record& record) noexcept override {
+    const std::int64_t start = monotonicNowNs();
+    inner_.publish(record);
+    clock_.ring_push_ns += monotonicNowNs() - start;
+  }
+
+ private:
+  daemon::OutputSink& inner_;
+  StageClock& clock_;
+};
+
+std::array<emu::EmulatedEscConfig, emu::EscBank::kEscCount> escBankOf(const config::Config& cfg) {
+  std::array<emu::EmulatedEscConfig, emu::EscBank::kEscCount> bank{};
+  for (std::size_t i = 0; i < bank.size(); ++i) {
+    bank[i].node_id = static_cast<std::uint8_t>(cfg.esc.node_ids[i]);
+    bank[i].esc_index = static_cast<std::uint8_t>(cfg.esc.esc_index[i]);
+  }
+  return bank;
+}
+
+/// Free flight far above the ground, the IMU at the rate the daemon reads it.
+plant::Scenario heldScenario(const config::Config& config) {
+  plant::Scenario scenario;
+  scenario.source = "qrecover-loop-bench";
+  scenario.imu.odr_hz = config.imu.odr_hz;
+  return scenario;
+}
+
+std::unique_ptr<control::GuardTable> guardFor(const config::Config& config) {
+  if (!config.recovery.enabled) {
+    return nullptr;
+  }
+  daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config, {});
+  return std::move(load.table);  // null on failure: IDLING ends on its timeout
+}
+
+daemon::LoopCoreConfig coreConfigOf(const config::Config& config,
+                                    const control::ReachabilityGuard* guard) {
+  daemon::LoopCoreConfig core = daemon::loopCoreConfigFrom(config);
+  core.guard = guard;
+  return core;
+}
+
+/// One measured cycle.
+struct Sample {
+  std::int64_t lateness_ns, cycle_ns, imu_ns, can_send_ns, can_receive_ns, ring_push_ns,
+      emulator_ns;
+};
+
+/// The vehicle and the daemon's loop core over it; the Core RealtimeLoop runs. Its step() brings
+/// the emulated world up to now (untimed), gives the operator's commands (arm once the IMU is
+/// ready, then a level setpoint every 20 ms, as qrecoverctl streams at 50 Hz), times the core's
+/// step and keeps the sample. It sets `stop` when the measurement is complete or warm-up failed.
+class BenchCore {
+ public:
+  BenchCore(const config::Config& config, std::int64_t start_ns, std::size_t cycles,
+            std::uint64_t warmup_limit, std::atomic<bool>& stop)
+      : config_(config),
+        esc_port_(bus_.addPort()),
+        loop_port_(bus_.addPort()),
+        escs_(esc_port_, escBankOf(config)),
+        plant_(heldScenario(config), start_ns),
+        vehicle_(plant_, {.hold_until_ns = std::numeric_limits<std::int64_t>::max()}, start_ns),
+        timed_port_(loop_port_, stages_),
+        link_(timed_port_, can::escLinkConfigFrom(config)),
+        pipeline_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
+        timed_imu_(pipeline_, stages_),
+        ring_sink_(records_),
+        timed_sink_(ring_sink_, stages_),
+        guard_(guardFor(config)),
+        core_(coreConfigOf(config, guard_.get()), clock_, timed_imu_, link_, commands_,
+              timed_sink_),
+        setpoint_(sim::levelHoverSetpoint(config, 0.0)),
+        warmup_limit_(warmup_limit),
+        stop_(stop) {
+    samples_.resize(cycles);  // touched here: no page fault in the loop
+    bus_.setTime(start_ns);
+  }
+
+  void attach(const daemon::RealtimeLoop<BenchCore>& loop) noexcept { loop_ = &loop; }
+
+  void setShellCounters(std::uint64_t late_wakeups, std::uint64_t missed_periods) noexcept {
+    core_.setShellCounters(late_wakeups, missed_periods);
+  }
+  void shutdown() noexcept { core_.shutdown(); }
+
+  void step() noexcept {
+    const std::int64_t world_start = monotonicNowNs();
+    advanceWorld(world_start);
+    operate();
+    stages_.reset();
+    const std::int64_t start = monotonicNowNs();
+    core_.step();
+    const std::int64_t end = monotonicNowNs();
+    vehicle_.setEscOutputs({escs_.esc(0).outputCommand(), escs_.esc(1).outputCommand(),
+                            escs_.esc(2).outputCommand(), escs_.esc(3).outputCommand()});
+    const std::int64_t world_end = monotonicNowNs();
+    ++cycle_;
+    if (measured_ < samples_.size() && measuring()) {
+      samples_[measured_++] = Sample{loop_->counters().last_lateness_ns,
+                                     end - start,
+                                     stages_.imu_ns,
+                                     stages_.can_send_ns,
+                                     stages_.can_receive_ns,
+                                     stages_.ring_push_ns,
+                                     (start - world_start) + (world_end - end)};
+      if (measured_ == samples_.size()) {
+        armed_at_end_ = core_.state() == daemon::VehicleState::kArmed;
+        stop_.store(true, std::memory_order_relaxed);
+      }
+    } else if (measured_ == 0 && cycle_ > warmup_limit_) {
+      stop_.store(true, std::memory_order_relaxed);
+    }
+  }
+
+  [[nodiscard]] const std::vector<Sample>& samples() const noexcept { return samples_; }
+  [[nodiscard]] std::size_t measured() const noexcept { return measured_; }
+  [[nodiscard]] std::uint64_t warmupCycles() const noexcept { return measure_from_; }
+  [[nodiscard]] bool armedThroughout() const noexcept { return armed_at_end_ && measured_ > 0; }
+  [[nodiscard]] rt::SpscRing<daemon::Record>& records() noexcept { return records_; }
+  /// The shell's late wake-ups and missed periods when the measurement began.
+  [[nodiscard]] std::uint64_t lateAtStart() const noexcept { return late_at_start_; }
+  [[nodiscard]] std::uint64_t missedAtStart() const noexcept { return missed_at_start_; }
+
+ private:
+  void advanceWorld(std::int64_t now_ns) noexcept {
+    bus_.setTime(now_ns);
+    vehicle_.advanceTo(now_ns);
+    const plant::Quadrotor& quad = vehicle_.quadrotor();
+    const std::array<double, 4> rpm = quad.motorSpeedsRpm();
+    const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
+    const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
+    for (std::size_t i = 0; i < emu::EscBank::kEscCount; ++i) {
+      escs_.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
+    }
+    escs_.step(now_ns);
+  }
+
+  void operate() noexcept {
+    if (!arm_sent_ && core_.imu().status == daemon::ImuStatus::kReady) {
+      arm_sent_ = commands_.tryPush({.kind = daemon::CommandKind::kArm, .request_id = 1});
+    }
+    if (arm_sent_ && cycle_ % 20 == 0) {
+      (void)commands_.tryPush(setpoint_);
+    }
+  }
+
+  /// From half a second after arming: the setpoint stream runs, the controller is on.
+  bool measuring() noexcept {
+    if (measure_from_ == 0) {
+      if (core_.state() != daemon::VehicleState::kArmed) {
+        return false;
+      }
+      if (armed_at_ == 0) {
+        armed_at_ = cycle_;
+      }
+      if (cycle_ < armed_at_ + 500) {
+        return false;
+      }
+      measure_from_ = cycle_;
+      missed_at_start_ = loop_->counters().missed_periods;
+      late_at_start_ = loop_->counters().late_wakeups;
+    }
+    return true;
+  }
+
+  config::Config config_;
+  daemon::MonotonicClock clock_;
+  can::MemoryCanBus bus_{4};
+  can::MemoryCanBus::Port& esc_port_;
+  can::MemoryCanBus::Port& loop_port_;
+  emu::EscBank escs_;
+  plant::ScenarioPlant plant_;
+  emu::VehicleEmulator vehicle_;
+  StageClock stages_;
+  TimedTransport timed_port_;
+  can::EscLink link_;
+  daemon::ImuPipeline pipeline_;
+  TimedImu timed_imu_;
+  rt::SpscRing<daemon::Command> commands_{64};
+  rt::SpscRing<daemon::Record> records_{1 << 14};
+  daemon::RingSink ring_sink_;
+  TimedSink timed_sink_;
+  std::unique_ptr<control::GuardTable> guard_;
+  daemon::LoopCore core_;
+  daemon::Command setpoint_;
+  std::uint64_t warmup_limit_;
+  std::atomic<bool>& stop_;
+  const daemon::RealtimeLoop<BenchCore>* loop_ = nullptr;
+
+  std::vector<Sample> samples_;
+  std::size_t measured_ = 0;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t armed_at_ = 0;
+  std::uint64_t measure_from_ = 0;
+  std::uint64_t missed_at_start_ = 0;
+  std::uint64_t late_at_start_ = 0;
+  bool arm_sent_ = false;
+  bool armed_at_end_ = false;
+};
+
+/// The daemon's telemetry thread stands in: drains the ring every millisecond, counts the events
+/// that say the loop failed the vehicle.
+struct TelemetryDrain {
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> esc_stale{0};
+  std::atomic<std::uint64_t> overruns{0};
+
+  void run(rt::SpscRing<daemon::Record>& ring) {
+    daemon::Record record;
+    while (!stop.load(std::memory_order_relaxed)) {
+      while (ring.tryPop(record)) {
+        if (record.kind != daemon::Record::Kind::kEvent) {
+          continue;
+        }
+        if (record.event.kind == daemon::EventKind::kEscStale) {
+          esc_stale.fetch_add(1, std::memory_order_relaxed);
+        } else if (record.event.kind == daemon::EventKind::kOverrun) {
+          overruns.fetch_add(1, std::memory_order_relaxed);
+        }
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+};
+
+void pinTo(std::thread& thread, int cpu) {
+  if (cpu < 0) {
+    return;
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(static_cast<std::size_t>(cpu), &set);
+  (void)pthread_setaffinity_np(thread.native_handle(), sizeof(set), &set);
+}
+
+template <class Field>
+Percentiles percentilesOfField(const std::vector<Sample>& samples, std::size_t count, Field field) {
+  std::vector<std::int64_t> values(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    values[i] = field(samples[i]);
+  }
+  return percentilesOf(std::move(values));
+}
+
+}  // namespace
+
+Percentiles percentilesOf(std::vector<std::int64_t> values) {
+  if (values.empty()) {
+    return {};
+  }
+  std::sort(values.begin(), values.end());
+  // Nearest rank: the smallest value with at least fraction p of the values at or below it.
+  auto rank = [&](double p) {
+    const auto index = static_cast<std::size_t>(std::ceil(p * static_cast<double>(values.size())));
+    return static_cast<double>(values[std::clamp<std::size_t>(index, 1, values.size()) - 1]);
+  };
+  return {static_cast<double>(values.front()), rank(0.5), rank(0.99), rank(0.999),
+          static_cast<double>(values.back())};
+}
+
+LoopBenchReport runLoopBench(const LoopBenchOptions& options) {
+  LoopBenchReport report;
+  const int rate_hz = std::max(options.config.loop.rate_hz, 1);
+  const std::int64_t period_ns = 1'000'000'000 / rate_hz;
+  const auto cycles = static_cast<std::size_t>(std::llround(options.duration_s * rate_hz));
+  const auto warmup_limit =
+      static_cast<std::uint64_t>(std::llround(options.warmup_limit_s * rate_hz));
+
+  daemon::RealtimeOptions rt;
+  rt.priority = options.priority;
+  rt.cpu = options.cpu;
+  rt.allow_non_realtime = options.allow_non_realtime;
+  const daemon::RealtimeStatus memory = daemon::lockProcessMemory(rt);
+  report.memory_locked = memory.memory_locked;
+  if (!memory.ok) {
+    report.error = memory.message;
+    return report;
+  }
+  std::string notes = memory.warning;
+  if (const std::string latency = daemon::holdCpuWakeupLatency(0); !latency.empty()) {
+    notes += (notes.empty() ? "" : "; ") + latency;
+  }
+
+  std::atomic<bool> stop{false};
+  auto core = std::make_unique<BenchCore>(options.config, monotonicNowNs(),
+                                          std::max<std::size_t>(cycles, 1), warmup_limit, stop);
+  daemon::RealtimeLoop<BenchCore> loop(*core, period_ns);
+  core->attach(loop);
+
+  TelemetryDrain drain;
+  std::thread telemetry([&] { drain.run(core->records()); });
+  pinTo(telemetry, options.telemetry_cpu);
+
+  const daemon::RealtimeStatus thread = daemon::makeThreadRealtime(rt);
+  report.realtime = thread.realtime;
+  if (!thread.message.empty() || !thread.warning.empty()) {
+    notes += (notes.empty() ? "" : "; ") + thread.message + thread.warning;
+  }
+  report.realtime_note = notes;
+  if (!thread.ok) {
+    drain.stop = true;
+    telemetry.join();
+    report.error = thread.message;
+    return report;
+  }
+
+  loop.run(stop);
+  // Back to an ordinary thread for the statistics.
+  sched_param normal{};
+  (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
+
+  drain.stop = true;
+  telemetry.join();
+
+  report.cycles = core->measured();
+  report.warmup_cycles = core->warmupCycles();
+  report.measured_s = static_cast<double>(report.cycles) / rate_hz;
+  report.late_wakeups = loop.counters().late_wakeups - core->lateAtStart();
+  report.missed_periods = loop.counters().missed_periods - core->missedAtStart();
+  report.esc_stale_events = drain.esc_stale.load();
+  report.overrun_events = drain.overruns.load();
+  report.records_dropped = core->records().overflowCount();
+  report.armed_throughout = core->armedThroughout();
+  if (report.cycles == 0) {
+    report.error = "the loop did not arm within the warm-up limit";
+    return report;
+  }
+  const std::vector<Sample>& s = core->samples();
+  const std::size_t n = report.cycles;
+  report.lateness_ns = percentilesOfField(s, n, [](const Sample& x) { return x.lateness_ns; });
+  report.cycle_ns = percentilesOfField(s, n, [](const Sample& x) { return x.cycle_ns; });
+  report.stages = {
+      {"imu", percentilesOfField(s, n, [](const Sample& x) { return x.imu_ns; })},
+      {"can_send", percentilesOfField(s, n, [](const Sample& x) { return x.can_send_ns; })},
+      {"can_receive", percentilesOfField(s, n, [](const Sample& x) { return x.can_receive_ns; })},
+      {"ring_push", percentilesOfField(s, n, [](const Sample& x) { return x.ring_push_ns; })},
+      {"core_logic", percentilesOfField(s, n,
+                                        [](const Sample& x) {
+                                          return x.cycle_ns - x.imu_ns - x.can_send_ns -
+                                                 x.can_receive_ns - x.ring_push_ns;
+                                        })},
+      {"emulator", percentilesOfField(s, n, [](const Sample& x) { return x.emulator_ns; })},
+  };
+  report.ok = report.armed_throughout;
+  if (!report.ok) {
+    report.error = "the vehicle did not stay armed through the measurement";
+  }
+  return report;
+}
+
+}  // namespace qrecover::bench
