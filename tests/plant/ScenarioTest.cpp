@@ -28,7 +28,11 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Scenario, EveryShippedScenarioLoads) {
-  for (const char* name : {"hover.toml", "tilt_sweep.toml", "wall_0p5.toml", "wall_2p0.toml"}) {
+  for (const char* name :
+       {"hover.toml", "tilt_sweep.toml", "wall_0p5.toml", "wall_2p0.toml", "faults/esc_silent.toml",
+        "faults/esc_errors.toml", "faults/esc_reboot.toml", "faults/imu_frozen.toml",
+        "faults/imu_transfer_errors.toml", "faults/imu_bad_headers.toml",
+        "faults/imu_overflow.toml", "faults/imu_who_am_i.toml"}) {
     EXPECT_NO_THROW(loadScenario(scenarioPath(name))) << name;
   }
   const Scenario wall = loadScenario(scenarioPath("wall_2p0.toml"));
@@ -42,6 +46,29 @@ TEST(Scenario, EveryShippedScenarioLoads) {
   EXPECT_EQ(hover.mode, RunMode::kHover);
   EXPECT_NEAR(hover.attitude_rad.x(), 3.0 * kDegToRad, 1e-15);
   EXPECT_DOUBLE_EQ(hover.imu_odr_error_ppm, 100.0);
+}
+
+TEST(Scenario, FaultEventsAreReadInTimeOrderAndBadOnesNamed) {
+  const Scenario s = parseScenario(
+      "[[faults.event]]\nat_s = 1.5\nkind = \"esc_reboot\"\nmotor = 4\n"
+      "[[faults.event]]\nat_s = 0.5\nkind = \"imu_transfer_errors\"\ncount = 7\n"
+      "[[faults.event]]\nat_s = -3600\nkind = \"imu_who_am_i\"\nvalue = 0x12\n",
+      "faults.toml");
+  ASSERT_EQ(s.faults.size(), 3U);
+  EXPECT_EQ(s.faults[0].kind, FaultKind::kImuWhoAmI);
+  EXPECT_EQ(s.faults[0].value, 0x12);
+  EXPECT_EQ(s.faults[1].kind, FaultKind::kImuTransferErrors);
+  EXPECT_EQ(s.faults[1].count, 7);
+  EXPECT_EQ(s.faults[2].kind, FaultKind::kEscReboot);
+  EXPECT_EQ(s.faults[2].motor, 4);
+  EXPECT_EQ(errorOf("[[faults.event]]\nkind = \"esc_exploded\"\n"),
+            "bad.toml:2:8: faults.event.kind = \"esc_exploded\" is not allowed: allowed "
+            "\"esc_silent\", \"esc_resume\", \"esc_errors\", \"esc_reboot\", \"imu_who_am_i\", "
+            "\"imu_frozen\", \"imu_unfrozen\", \"imu_bad_headers\", \"imu_transfer_errors\", "
+            "\"imu_overflow\"");
+  EXPECT_NE(errorOf("[[faults.event]]\nkind = \"esc_silent\"\nmotor = 5\n").find("motor = 5"),
+            std::string::npos);
+  EXPECT_NE(errorOf("[faults]\nevent = 3\n").find("array of tables"), std::string::npos);
 }
 
 TEST(Scenario, MissingKeysTakeTheDefaults) {

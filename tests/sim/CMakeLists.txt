@@ -26,3 +26,12 @@ qrecover_add_gtest(guard_falsification_test
   SOURCES GuardFalsificationTest.cpp
   LIBS qrecover_sim
   LABELS unit)
+
+# Every fault script of tools/emulator/scenarios/faults/ flown in process, each with the reaction
+# docs/FAULTS.md promises (issue 8).
+qrecover_add_gtest(fault_scenarios_test
+  SOURCES FaultScenariosTest.cpp
+  LIBS qrecover_sim
+  LABELS unit)
+target_compile_definitions(fault_scenarios_test PRIVATE
+  QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")

@@ -82,3 +82,16 @@ target_compile_definitions(imu_hover_vcan_test PRIVATE
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>"
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
 add_dependencies(imu_hover_vcan_test qrecoverd qrecoverctl qrecover-emu)
+
+# Fault scripts (tools/emulator/scenarios/faults/) played by qrecover-emu over vcan and spidev,
+# the daemon's journal lines checked (issue 8).
+qrecover_add_gtest(fault_scenario_vcan_test
+  SOURCES fault_scenario_test.cpp
+  LIBS qrecover_test_support
+  LABELS vcan)
+target_compile_definitions(fault_scenario_vcan_test PRIVATE
+  QRECOVERD_PATH="$<TARGET_FILE:qrecoverd>"
+  QRECOVERCTL_PATH="$<TARGET_FILE:qrecoverctl>"
+  QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>"
+  QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+add_dependencies(fault_scenario_vcan_test qrecoverd qrecoverctl qrecover-emu)

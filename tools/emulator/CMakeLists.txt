@@ -9,9 +9,10 @@ qrecover_target_defaults(qrecover_emulator)
 target_link_libraries(qrecover_emulator PUBLIC qrecover_dronecan)
 
 # The plant, the IMU model and the register model coupled (pure; in-process tests use it too).
-add_library(qrecover_vehicle_emulator STATIC VehicleEmulator.cpp)
+add_library(qrecover_vehicle_emulator STATIC VehicleEmulator.cpp FaultInjector.cpp)
 qrecover_target_defaults(qrecover_vehicle_emulator)
-target_link_libraries(qrecover_vehicle_emulator PUBLIC qrecover_plant qrecover_emu_imu qrecover_dronecan)
+target_link_libraries(qrecover_vehicle_emulator PUBLIC qrecover_plant qrecover_emu_imu qrecover_dronecan
+  qrecover_emulator)
 
 add_executable(qrecover-emu qrecover_emu_main.cpp)
 qrecover_target_defaults(qrecover-emu)

@@ -7,6 +7,7 @@
 // the plant's motors) and sends the telemetry that is due. The CUSE server's thread brings the
 // plant up to the time of each SPI transfer itself, under the same mutex.
 #include <time.h>
+#include <unistd.h>
 
 #include <array>
 #include <cerrno>
@@ -24,6 +25,7 @@
 #include "config/ConfigReport.hpp"
 #include "tools/emulator/EmuOptions.hpp"
 #include "tools/emulator/EscBank.hpp"
+#include "tools/emulator/FaultInjector.hpp"
 #include "tools/emulator/TraceWriter.hpp"
 #include "tools/emulator/VehicleEmulator.hpp"
 #include "tools/emulator/imu/CuseSpidev.hpp"
@@ -305,6 +307,7 @@ int main(int argc, char** argv) {
   }
 
   EscBank bank(*transport, escConfigs(config, options.resume_after_timeout));
+  qrecover::emu::FaultInjector faults(scenario.faults, start_ns + hold_ns);
   std::optional<qrecover::emu::TraceWriter> trace;
   if (trace_file) {
     trace.emplace(trace_file.get());
@@ -336,7 +339,9 @@ int main(int argc, char** argv) {
     if (now_ns >= stop_ns) {
       break;
     }
-    if (!ready && transport->linkUp()) {
+    // Ready once the bus is up and the IMU's device node exists (udev/devtmpfs create it a moment
+    // after CUSE's init reply; a daemon started on "ready" must find it).
+    if (!ready && transport->linkUp() && (!cuse || access(cuse->devicePath().c_str(), F_OK) == 0)) {
       if (cuse) {
         std::printf("qrecover-emu: imu on %s\n", cuse->devicePath().c_str());
       }
@@ -348,6 +353,10 @@ int main(int argc, char** argv) {
       // The plant up to now under the ESCs' last outputs; the ESCs then report its motors.
       const std::lock_guard lock(vehicle_mutex);
       vehicle.advanceTo(now_ns);
+      if (faults.apply(now_ns, bank, vehicle.imuRegisters()) > 0) {
+        std::printf("qrecover-emu: fault %zu of %zu injected\n", faults.applied(), faults.total());
+        std::fflush(stdout);
+      }
       const qrecover::plant::Quadrotor& quad = vehicle.quadrotor();
       const std::array<double, 4> rpm = quad.motorSpeedsRpm();
       const auto voltage_v = static_cast<float>(quad.batteryVoltageV());

@@ -2,9 +2,11 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <initializer_list>
+#include <span>
 #include <sstream>
 #include <utility>
 
@@ -83,6 +85,10 @@ class TableReader {
 
   std::string choice(const char* key, const std::string& fallback,
                      std::initializer_list<const char*> allowed) {
+    return choice(key, fallback, std::span<const char* const>(allowed.begin(), allowed.size()));
+  }
+  std::string choice(const char* key, const std::string& fallback,
+                     std::span<const char* const> allowed) {
     const toml::node* node = find(key);
     if (node == nullptr) {
       return fallback;
@@ -199,6 +205,42 @@ void readRun(TableReader r, Scenario& s) {
   s.duration_s = r.number("duration_s", s.duration_s, 0.001, 3600.0);
   s.hover_command = r.boolean("hover_command", s.hover_command);
   s.command = r.number("command", s.command, 0.0, 1.0);
+  r.finish();
+}
+
+void readFaults(const toml::table* table, Errors& errors, Scenario& s) {
+  TableReader r(table, "faults", errors);
+  r.known("event");
+  const toml::node* events = table == nullptr ? nullptr : table->get("event");
+  if (events != nullptr) {
+    const auto* array = events->as_array();
+    if (array == nullptr || !array->is_array_of_tables()) {
+      errors.add(events->source(), "faults.event must be an array of tables ([[faults.event]])");
+    } else {
+      // In FaultKind's order: the index is the kind.
+      static constexpr const char* kKinds[] = {
+          "esc_silent", "esc_resume",   "esc_errors",      "esc_reboot",          "imu_who_am_i",
+          "imu_frozen", "imu_unfrozen", "imu_bad_headers", "imu_transfer_errors", "imu_overflow"};
+      for (const toml::node& item : *array) {
+        TableReader e(item.as_table(), "faults.event", errors);
+        FaultEvent event;
+        event.at_s = e.number("at_s", 0.0, -3600.0, 3600.0);
+        const std::string kind = e.choice("kind", kKinds[0], kKinds);
+        for (std::size_t i = 0; i < std::size(kKinds); ++i) {
+          if (kind == kKinds[i]) {
+            event.kind = static_cast<FaultKind>(i);
+          }
+        }
+        event.motor = static_cast<int>(e.number("motor", 1.0, 1.0, 4.0));
+        event.count = static_cast<int>(e.number("count", 1.0, 1.0, 100000.0));
+        event.value = static_cast<int>(e.number("value", 0.0, 0.0, 255.0));
+        e.finish();
+        s.faults.push_back(event);
+      }
+      std::stable_sort(s.faults.begin(), s.faults.end(),
+                       [](const FaultEvent& a, const FaultEvent& b) { return a.at_s < b.at_s; });
+    }
+  }
   r.finish();
 }
 
@@ -338,8 +380,7 @@ Scenario build(const toml::table& root, const std::string& source_name) {
   readTiltSweep(TableReader(subTable(root, "tilt_sweep", errors), "tilt_sweep", errors), s);
   readPhysics(TableReader(subTable(root, "physics", errors), "physics", errors), s.physics);
   readImu(TableReader(subTable(root, "imu", errors), "imu", errors), s);
-  // [faults]: reserved; no key is defined yet, so any key is unknown.
-  TableReader(subTable(root, "faults", errors), "faults", errors).finish();
+  readFaults(subTable(root, "faults", errors), errors, s);
   s.tilt_sweep.position_m = s.position_m;
   s.tilt_sweep.yaw_rad = s.attitude_rad.z();
   s.imu.max_speed_rad_s = s.physics.motor.maxSpeedRadS();

@@ -21,6 +21,31 @@ namespace qrecover::plant {
 
 enum class RunMode { kHover, kTiltSweep, kFree };
 
+/// A fault the emulator injects at a scripted time ([[faults.event]]): what the vehicle's parts do
+/// wrong, for the daemon's detection and reaction to be tested (docs/FAULTS.md).
+enum class FaultKind : std::uint8_t {
+  kEscSilent,          ///< motor's ESC stops transmitting (still obeys commands)
+  kEscResume,          ///< ... and transmits again
+  kEscErrors,          ///< motor's ESC reports `count` more errors
+  kEscReboot,          ///< motor's ESC restarts (uptime from 0, needs its zero command again)
+  kImuWhoAmI,          ///< WHO_AM_I reads `value` from now on (0x47 is healthy)
+  kImuFrozen,          ///< the sensor repeats its last sample
+  kImuUnfrozen,        ///< ... and samples again
+  kImuBadHeaders,      ///< the next `count` FIFO records have a corrupted header
+  kImuTransferErrors,  ///< the next `count` SPI transfers fail (EIO through spidev)
+  kImuOverflow,        ///< the FIFO reports an overflow
+};
+
+struct FaultEvent {
+  /// After the release [s]; negative: during the hold, that long before the release (the
+  /// injector applies anything earlier than the start at the start).
+  double at_s = 0.0;
+  FaultKind kind = FaultKind::kEscSilent;
+  int motor = 1;  ///< ESC faults: 1..4
+  int count = 1;  ///< kEscErrors, kImuBadHeaders, kImuTransferErrors
+  int value = 0;  ///< kImuWhoAmI
+};
+
 struct Scenario {
   std::string source;  ///< the file it came from (or the name given to parseScenario)
   // [run]
@@ -48,6 +73,8 @@ struct Scenario {
   ImuParams imu;
   double imu_odr_error_ppm = 0.0;  ///< sample clock error against the host [ppm]
   std::uint64_t imu_seed = 1;
+  // [[faults.event]], in time order
+  std::vector<FaultEvent> faults;
 };
 
 class ScenarioError : public std::runtime_error {

@@ -66,6 +66,7 @@ ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario
       vehicle_(plant_,
                {.hold_until_ns = start_ns + static_cast<std::int64_t>(std::llround(hold_s * 1e9))},
                start_ns),
+      faults_(scenario.faults, start_ns + static_cast<std::int64_t>(std::llround(hold_s * 1e9))),
       link_(loop_port_, can::escLinkConfigFrom(config)),
       imu_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
       sink_(std::move(observer)),
@@ -80,6 +81,7 @@ void ClosedLoopSim::step() {
   const std::int64_t now_ns = clock_.nowNs();
   bus_.setTime(now_ns);
   vehicle_.advanceTo(now_ns);
+  faults_.apply(now_ns, escs_, vehicle_.imuRegisters());
   const plant::Quadrotor& quad = vehicle_.quadrotor();
   const std::array<double, 4> rpm = quad.motorSpeedsRpm();
   const auto voltage_v = static_cast<float>(quad.batteryVoltageV());

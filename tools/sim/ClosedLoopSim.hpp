@@ -27,6 +27,7 @@
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/rt/SpscRing.hpp"
 #include "tools/emulator/EscBank.hpp"
+#include "tools/emulator/FaultInjector.hpp"
 #include "tools/emulator/VehicleEmulator.hpp"
 #include "tools/plant/Scenario.hpp"
 #include "tools/plant/ScenarioPlant.hpp"
@@ -98,6 +99,7 @@ class ClosedLoopSim {
   emu::EscBank escs_;
   plant::ScenarioPlant plant_;
   emu::VehicleEmulator vehicle_;
+  emu::FaultInjector faults_;  ///< the scenario's [[faults.event]] script
   can::EscLink link_;
   daemon::ImuPipeline imu_;
   rt::SpscRing<daemon::Command> commands_{64};
