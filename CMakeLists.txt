@@ -41,6 +41,7 @@ add_subdirectory(config)
 add_subdirectory(telemetry)
 add_subdirectory(daemon)
 add_subdirectory(tools)
+add_subdirectory(systemd)
 
 if(QRECOVER_BUILD_TESTS)
   enable_testing()

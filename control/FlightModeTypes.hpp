@@ -19,6 +19,7 @@ enum class ModeCause : std::uint8_t {
   kIdlingTimeout,      ///< IDLING -> RECOVERY after idling_timeout_s
   kTargetReached,      ///< RECOVERY -> NORMAL: in the target set for the dwell
   kReset,              ///< back to NORMAL because the vehicle was (re)armed
+  kResumed,            ///< RECOVERY straight away: a restarted daemon took over in flight
 };
 
 const char* toString(FlightMode mode) noexcept;

@@ -46,6 +46,8 @@ const char* toString(ModeCause cause) noexcept {
       return "target_reached";
     case ModeCause::kReset:
       return "reset";
+    case ModeCause::kResumed:
+      return "resumed";
   }
   return "?";
 }
@@ -158,6 +160,11 @@ ModeTransition FlightModes::reset(std::int64_t now_ns) noexcept {
   }
   guard_value_ = 0.0;
   return enter(FlightMode::kNormal, ModeCause::kReset, now_ns);
+}
+
+ModeTransition FlightModes::resume(std::int64_t now_ns) noexcept {
+  guard_value_ = 0.0;
+  return enter(FlightMode::kRecovery, ModeCause::kResumed, now_ns);
 }
 
 }  // namespace qrecover::control

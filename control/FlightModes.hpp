@@ -11,6 +11,7 @@
 //   IDLING ----idling_timeout_s------------------------------------------------> RECOVERY
 //   RECOVERY --inside the recovery target set for target_dwell_s, descent stopped--> NORMAL
 //   RECOVERY --collision detected (a second impact)---------------------------> COLLISION
+//   any -------resume (a restarted daemon took over in flight)----------------> RECOVERY
 //
 // Entry actions (what the loop's controller does in each mode):
 //   NORMAL     track the operator's attitude-and-thrust setpoint (normal limits)
@@ -138,6 +139,10 @@ class FlightModes {
 
   /// Back to NORMAL (the vehicle was disarmed or armed again); a transition if it was elsewhere.
   ModeTransition reset(std::int64_t now_ns) noexcept;
+
+  /// Straight into RECOVERY (cause kResumed), whatever the mode: a restarted daemon took over a
+  /// vehicle that was armed in flight, whose attitude and rates it cannot assume to be level.
+  ModeTransition resume(std::int64_t now_ns) noexcept;
 
   [[nodiscard]] FlightMode mode() const noexcept { return mode_; }
   /// When the current mode was entered [ns].

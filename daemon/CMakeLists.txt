@@ -7,8 +7,10 @@ add_library(qrecover_shell STATIC
   shell/CycleCsvRecorder.cpp
   shell/DaemonOptions.cpp
   shell/Daemon.cpp
+  shell/FlightStateFile.cpp
   shell/JournalLogger.cpp
   shell/RealtimeSetup.cpp
+  shell/ServiceSupervisor.cpp
   shell/TelemetryThread.cpp)
 qrecover_target_defaults(qrecover_shell)
 target_link_libraries(qrecover_shell PUBLIC

@@ -19,6 +19,7 @@ add_subdirectory(imu_path)
 add_subdirectory(sim)
 add_subdirectory(reach)
 add_subdirectory(telemetry)
+add_subdirectory(systemd)
 
 # The code is formatted as .clang-format says.
 add_test(NAME clang_format COMMAND ${CMAKE_SOURCE_DIR}/tools/check-format)

@@ -64,6 +64,8 @@ std::string explanation(const EventRecord& reply, std::uint8_t esc_stale_mask) {
       return "by operator request";
     case Reason::kInvalidSetpoint:
       return "not finite, not a unit quaternion or thrust outside [0, 1]";
+    case Reason::kResumedInFlight:
+      return "resumed in flight after a restart";
     case Reason::kNone:
       return "no reason given";
   }

@@ -12,6 +12,12 @@ enum class CommandKind : std::uint8_t {
   kDisarm,
   kKill,      ///< immediate zero command and DISARMED; no re-arm until kDisarm
   kSetpoint,  ///< one sample of the attitude-and-thrust setpoint stream
+  /// From the shell at start only, never from the socket: the predecessor of this process died
+  /// while the vehicle was armed in flight (its state file under /run says so, written within the
+  /// last second). Arms straight into RECOVERY as soon as the IMU is ready and every ESC fresh,
+  /// within LoopCoreConfig::resume_window_ns; refused after that, or if any operator command
+  /// comes first.
+  kResumeInFlight,
 };
 
 struct Command {

@@ -92,6 +92,12 @@ void ImuPipeline::take(const spi::Icm42688Sample& raw) noexcept {
         detector_.update(sample, estimate, expected_thrust_n_).detected || collision_detected_;
     return;
   }
+  if (seeded_) {
+    estimator_.reset(seed_attitude_, seed_bias_rad_s_);
+    estimator_.update(sample, true);  // in flight: the accelerometer reads more than gravity
+    calibrated_ = true;
+    return;
+  }
   calibrator_.addSample(sample);
   if (calibrator_.done()) {
     estimator_.reset(calibrator_.levelAttitude(), calibrator_.bias());

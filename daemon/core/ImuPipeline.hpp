@@ -62,6 +62,16 @@ class ImuPipeline final : public ImuSource {
   }
   [[nodiscard]] const ImuView& view() const noexcept override { return view_; }
 
+  /// Skips the gyro bias window at rest: the first sample starts the estimator from this attitude
+  /// (world from body) and bias [rad/s], its accelerometer untrusted. For a daemon restarted in
+  /// flight, with its predecessor's last estimate (daemon/shell/FlightStateFile.hpp): a vehicle in
+  /// the air is never at rest, so the window would never end. Call before the first update().
+  void seed(const Eigen::Quaterniond& attitude, const Eigen::Vector3d& gyro_bias_rad_s) noexcept {
+    seed_attitude_ = attitude.normalized();
+    seed_bias_rad_s_ = gyro_bias_rad_s;
+    seeded_ = true;
+  }
+
   [[nodiscard]] const spi::Icm42688Driver& driver() const noexcept { return driver_; }
   [[nodiscard]] const estimation::AttitudeEstimator& estimator() const noexcept {
     return estimator_;
@@ -92,6 +102,9 @@ class ImuPipeline final : public ImuSource {
   bool collision_detected_ = false;  // an onset among this cycle's samples
   std::array<spi::Icm42688Sample, spi::Icm42688Driver::kMaxSamplesPerPoll> samples_{};
   bool calibrated_ = false;
+  bool seeded_ = false;
+  Eigen::Quaterniond seed_attitude_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d seed_bias_rad_s_ = Eigen::Vector3d::Zero();
   ImuView view_{};
 
   FaultCounts reported_{};

@@ -123,6 +123,7 @@ void LoopCore::step() noexcept {
   observeEscs(now_ns);
   battery_voltage_v_ = readBatteryVoltageV();  // once a cycle: control, thrust model, record
   runVehicle(now_ns);
+  runResume(now_ns);
   runFlightModes(now_ns);
   computeMotorCommands(now_ns);
   sendRawCommand();
@@ -190,7 +191,17 @@ void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
 
   for (std::size_t i = 0; i < pending_count_; ++i) {
     const Command& command = pending_[i];
+    if (command.kind == CommandKind::kResumeInFlight) {
+      resume_pending_ = command;  // runResume() tries it now and every cycle until its deadline
+      resume_deadline_ns_ = now_ns + config_.resume_window_ns;
+      continue;
+    }
     if (command.kind != CommandKind::kSetpoint) {
+      // The operator's word wins over a takeover still waiting: it is refused below.
+      if (resume_pending_) {
+        publishResumeRefused(*resume_pending_, Reason::kOperator, now_ns);
+        resume_pending_.reset();
+      }
       vehicle_.handleCommand(command, vehicleInputs(), now_ns, sink_);
       continue;
     }
@@ -241,6 +252,54 @@ void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
       }
     }
   }
+}
+
+void LoopCore::runResume(std::int64_t now_ns) noexcept {
+  if (!resume_pending_) {
+    return;
+  }
+  const VehicleInputs inputs = vehicleInputs();
+  const Reason blocked = vehicle_.state() == VehicleState::kDisarmed
+                             ? vehicle_.armBlockedBy(inputs)
+                             : Reason::kNone;  // the automaton's own refusal below
+  if (blocked != Reason::kNone) {
+    // Waiting for the IMU's first samples and the ESCs' first esc.Status: no reply until then.
+    if (now_ns >= resume_deadline_ns_) {
+      publishResumeRefused(*resume_pending_, blocked, now_ns);
+      resume_pending_.reset();
+    }
+    return;
+  }
+  vehicle_.handleCommand(*resume_pending_, inputs, now_ns, sink_);
+  resume_pending_.reset();
+  if (vehicle_.state() != VehicleState::kArmed) {
+    return;
+  }
+  // The arming's entry actions (ArmingStatus now, two zero commands: AM32 stopped on its timeout
+  // and spins again only after them) come from the automaton as for an operator's arm.
+  const EntryActions actions = vehicle_.takeEntryActions();
+  entry_actions_.announce_arming = entry_actions_.announce_arming || actions.announce_arming;
+  if (actions.zero_all_motors) {
+    zero_cycles_owed_.fill(config_.zero_command_cycles);
+  }
+  // In the air: NORMAL afterwards holds level hover, as after a setpoint stream.
+  flying_ = true;
+  if (config_.recovery_enabled && imu_.view().status == ImuStatus::kReady) {
+    publishModeChange(modes_.resume(now_ns), now_ns);
+    descent_m_s_ = 0.0;
+    recovery_setpoint_ = control::levelAttitudeOf(imu_.view().attitude);
+    controller_.reset();
+  }
+}
+
+void LoopCore::publishResumeRefused(const Command& resume, Reason reason,
+                                    std::int64_t now_ns) noexcept {
+  sink_.publish(Record::of(EventRecord{.time_ns = now_ns,
+                                       .kind = EventKind::kCommandRefused,
+                                       .reason = reason,
+                                       .from = vehicle_.state(),
+                                       .to = vehicle_.state(),
+                                       .request_id = resume.request_id}));
 }
 
 void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {

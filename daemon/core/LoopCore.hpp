@@ -13,6 +13,7 @@
 //   4. commands       take up to kMaxCommandsPerCycle from the ring
 //   5. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor)
 //   6. vehicle        setpoint stream timeout, operator commands, ESC and IMU failsafe
+//   6a. resume        a pending kResumeInFlight: ARMED in RECOVERY once the arm guard passes
 //   6b. modes         while ARMED, the recovery automaton on the detector's output (FlightModes)
 //   7. motors         the controller by mode (below), zero to an ESC that must see one
 //   8. RawCommand     exactly one per cycle
@@ -33,6 +34,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 
 #include "can/esc/EscLink.hpp"
 #include "config/Config.hpp"
@@ -87,6 +89,9 @@ struct LoopCoreConfig {
   double descent_gain_1_s = 8.0;
   /// FAILSAFE in the air: this fraction of the hover thrust, a slow descent [0, 1].
   double failsafe_descent_fraction = 0.9;
+  /// How long a kResumeInFlight waits for the IMU and the ESCs before it is refused [ns]: a
+  /// takeover later than this would catch a vehicle that has fallen too far to be worth it.
+  std::int64_t resume_window_ns = 1'000'000'000;
   ExpectedThrust::Params motors{};
 };
 
@@ -140,6 +145,8 @@ class LoopCore {
   void drainCommands() noexcept;
   void observeEscs(std::int64_t now_ns) noexcept;
   void runVehicle(std::int64_t now_ns) noexcept;
+  void runResume(std::int64_t now_ns) noexcept;
+  void publishResumeRefused(const Command& resume, Reason reason, std::int64_t now_ns) noexcept;
   void runFlightModes(std::int64_t now_ns) noexcept;
   void publishModeChange(const control::ModeTransition& t, std::int64_t now_ns) noexcept;
   void computeMotorCommands(std::int64_t now_ns) noexcept;
@@ -184,7 +191,10 @@ class LoopCore {
   Eigen::Quaterniond recovery_setpoint_ = Eigen::Quaterniond::Identity();
   control::ControlOutput control_{};
   bool controlling_ = false;  // the controller produced this cycle's commands
-  bool flying_ = false;       // a setpoint stream has run since arming
+  bool flying_ = false;       // a setpoint stream has run since arming, or resumed in flight
+  // A kResumeInFlight waiting for the arm guard until resume_deadline_ns_ (runResume).
+  std::optional<Command> resume_pending_;
+  std::int64_t resume_deadline_ns_ = 0;
   std::int64_t last_control_ns_ = 0;
   std::uint64_t collisions_reported_ = 0;
   /// Vertical speed since the last collision, down positive [m/s]: the world acceleration

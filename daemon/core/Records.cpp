@@ -98,6 +98,8 @@ const char* toString(Reason reason) noexcept {
       return "imu_clipping";
     case Reason::kImuReset:
       return "imu_reset";
+    case Reason::kResumedInFlight:
+      return "resumed_in_flight";
   }
   return "?";
 }

@@ -66,6 +66,7 @@ enum class Reason : std::uint8_t {
   kImuFrozen,          ///< the sensor repeated the same raw values: stuck
   kImuClipping,        ///< samples at the end of the gyro or accelerometer range
   kImuReset,           ///< the driver reset the sensor
+  kResumedInFlight,    ///< a restarted daemon took over a vehicle its predecessor flew
 };
 
 struct CycleRecord {

@@ -58,7 +58,7 @@ void announceArmingAndZeroMotors(EntryActions& actions) noexcept {
 // whose missing rows mean "ignored in that state". Kept as an aligned table (clang-format off):
 // it is read by column.
 // clang-format off
-constexpr std::array<Rule, 12> kTransitions{{
+constexpr std::array<Rule, 15> kTransitions{{
   // trigger                 from                           outcome               to         reason                 guard
   {Trigger::kArm,            in(kKilled),                   Outcome::kRefuse,     kKilled,   Reason::kKilled,       nullptr},
   {Trigger::kArm,            in(kArmed, kFailsafe),         Outcome::kRefuse,     kArmed,    Reason::kAlreadyArmed, nullptr},
@@ -86,6 +86,12 @@ constexpr std::array<Rule, 12> kTransitions{{
 
   {Trigger::kShutdown,       in(kArmed, kFailsafe, kKilled), Outcome::kTransition, kDisarmed, Reason::kShutdown,    nullptr},
   {Trigger::kShutdown,       in(kDisarmed),                 Outcome::kStay,       kDisarmed, Reason::kShutdown,     nullptr},
+
+  // A restarted daemon taking over a vehicle in flight: the arm guard (IMU, ESCs, no other master),
+  // and never over an operator's kill or a vehicle already armed.
+  {Trigger::kResumeInFlight, in(kKilled),                   Outcome::kRefuse,     kKilled,   Reason::kKilled,       nullptr},
+  {Trigger::kResumeInFlight, in(kArmed, kFailsafe),         Outcome::kRefuse,     kArmed,    Reason::kAlreadyArmed, nullptr},
+  {Trigger::kResumeInFlight, in(kDisarmed),                 Outcome::kTransition, kArmed,    Reason::kResumedInFlight, &armGuard},
 }};
 // clang-format on
 
@@ -112,7 +118,8 @@ static_assert(statesIndexedByValue(), "kStates must be indexed by VehicleState")
 
 // Every operator command has an answer in every state: no command is silently dropped.
 constexpr bool commandsCoverEveryState() {
-  for (const Trigger trigger : {Trigger::kArm, Trigger::kDisarm, Trigger::kKill}) {
+  for (const Trigger trigger :
+       {Trigger::kArm, Trigger::kDisarm, Trigger::kKill, Trigger::kResumeInFlight}) {
     for (std::size_t s = 0; s < kStateCount; ++s) {
       bool covered = false;
       for (const Rule& rule : kTransitions) {
@@ -135,6 +142,8 @@ Trigger triggerOf(CommandKind kind) noexcept {
       return Trigger::kDisarm;
     case CommandKind::kKill:
       return Trigger::kKill;
+    case CommandKind::kResumeInFlight:
+      return Trigger::kResumeInFlight;
     case CommandKind::kSetpoint:
       break;
   }
@@ -162,6 +171,10 @@ const VehicleStateMachine::StateRule& VehicleStateMachine::stateRule(VehicleStat
   return kStates[static_cast<std::size_t>(state)];
 }
 
+Reason VehicleStateMachine::armBlockedBy(const VehicleInputs& inputs) const noexcept {
+  return armGuard(inputs, shut_down_);
+}
+
 bool VehicleStateMachine::motorsEnabled() const noexcept {
   return stateRule(state_).motors_enabled;
 }
@@ -187,7 +200,9 @@ void VehicleStateMachine::handleCommand(const Command& command, const VehicleInp
   EventRecord reply{
       .time_ns = now_ns,
       .kind = refused == Reason::kNone ? EventKind::kCommandAccepted : EventKind::kCommandRefused,
-      .reason = refused == Reason::kNone ? Reason::kOperator : refused,
+      .reason = refused != Reason::kNone              ? refused
+                : trigger == Trigger::kResumeInFlight ? Reason::kResumedInFlight
+                                                      : Reason::kOperator,
       .from = before,
       .to = state_,
       .motor = 0,

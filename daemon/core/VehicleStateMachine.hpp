@@ -11,6 +11,9 @@
 //   FAILSAFE ARMED, FAILSAFE, KILLED --disarm--> DISARMED any --kill--> KILLED (zero command,
 //   ArmingStatus disarmed); arm refused (kKilled) until disarm ARMED, FAILSAFE, KILLED
 //   --shutdown--> DISARMED; arming refused (kShutdown) from then on
+//   DISARMED --resume in flight [the arm guard]--> ARMED (cause kResumedInFlight; the loop core
+//   then enters RECOVERY): only the shell sends it, at start, when its predecessor died armed in
+//   flight within the last second (docs/OPERATIONS.md)
 //
 // FAILSAFE is left only by disarm or kill: a setpoint stream or an ESC that comes back does not
 // re-arm on its own, because the operator has not seen what went wrong. Arm in FAILSAFE is
@@ -33,6 +36,7 @@ enum class Trigger : std::uint8_t {
   kEscStale,         ///< at least one ESC reports no esc.Status
   kImuLost,          ///< the IMU stopped delivering samples (the driver is resetting it)
   kShutdown,         ///< SIGTERM/SIGINT: LoopCore::shutdown()
+  kResumeInFlight,   ///< the shell's start-up command: the predecessor died armed in flight
   kCount,
 };
 
@@ -110,6 +114,11 @@ class VehicleStateMachine {
   /// The first rule for (trigger, state), or nullptr; public so the tests can walk the table.
   [[nodiscard]] static const TransitionRule* findRule(Trigger trigger, VehicleState state) noexcept;
   [[nodiscard]] static const StateRule& stateRule(VehicleState state) noexcept;
+
+  /// What would keep `kArm` (or `kResumeInFlight`) from arming now: Reason::kNone if nothing.
+  /// The loop core asks before it retries a pending resume, so that waiting for the IMU and the
+  /// ESCs does not publish a refusal every cycle.
+  [[nodiscard]] Reason armBlockedBy(const VehicleInputs& inputs) const noexcept;
 
  private:
   // Applies the rule for `trigger`; returns the refusal reason, or kNone when it transitioned,

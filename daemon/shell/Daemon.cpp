@@ -8,7 +8,9 @@
 #include <array>
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,11 +27,13 @@
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/CycleCsvRecorder.hpp"
+#include "daemon/shell/FlightStateFile.hpp"
 #include "daemon/shell/JournalLogger.hpp"
 #include "daemon/shell/MonotonicClock.hpp"
 #include "daemon/shell/RealtimeLoop.hpp"
 #include "daemon/shell/RealtimeSetup.hpp"
 #include "daemon/shell/RingSink.hpp"
+#include "daemon/shell/ServiceSupervisor.hpp"
 #include "daemon/shell/TelemetryThread.hpp"
 #include "spi/SpidevBus.hpp"
 #include "telemetry/DdsPublisher.hpp"
@@ -69,6 +73,43 @@ sigset_t blockStopSignals() {
   return set;
 }
 
+// $RUNTIME_DIRECTORY/flight-state (systemd's RuntimeDirectory=qrecoverd), "" outside systemd:
+// only a service restarted by systemd resumes in flight.
+std::string flightStatePath() {
+  const char* directories = std::getenv("RUNTIME_DIRECTORY");
+  if (directories == nullptr || *directories == '\0') {
+    return "";
+  }
+  const std::string first = std::string(directories).substr(0, std::string(directories).find(':'));
+  return first + "/flight-state";
+}
+
+// The predecessor's state file, read (and removed: it is used once) before anything slow.
+std::optional<FlightState> takePredecessorFlightState(const std::string& path) {
+  if (path.empty()) {
+    return std::nullopt;
+  }
+  std::optional<FlightState> state = readFlightState(path);
+  std::remove(path.c_str());
+  if (!state) {
+    return std::nullopt;
+  }
+  const std::int64_t age_ns = monotonicNowNs() - state->written_ns;
+  if (!resumesInFlight(state, monotonicNowNs())) {
+    logMessage(LOG_NOTICE, std::string("found the state file of a daemon that was ") +
+                               toString(state->state) + ", written " +
+                               std::to_string(age_ns / 1'000'000) +
+                               " ms ago: not resuming (only within 1 s and armed in flight)");
+    return std::nullopt;
+  }
+  logMessage(LOG_WARNING, std::string("the previous daemon died armed in flight (") +
+                              toString(state->state) + ", " + control::toString(state->mode) +
+                              ", " + std::to_string(age_ns / 1'000'000) +
+                              " ms ago): resuming armed in RECOVERY once the IMU and the ESCs "
+                              "are up");
+  return state;
+}
+
 }  // namespace
 
 struct FileCloser {
@@ -78,6 +119,9 @@ struct FileCloser {
 int runDaemon(const config::Config& config, const DaemonOptions& options) {
   const TestFaults& faults = options.faults;
   const sigset_t stop_signals = blockStopSignals();
+  const std::string flight_state_path = flightStatePath();
+  const std::optional<FlightState> resume = takePredecessorFlightState(flight_state_path);
+  ServiceSupervisor supervisor({.flight_state_path = flight_state_path});
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
   // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
   // or another airframe than this config, and the daemon does not start (it could not arm).
@@ -120,6 +164,12 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
     return 1;
   }
   ImuPipeline imu(*imu_bus, imuPipelineConfigFrom(config));
+  if (resume) {
+    // In the air the vehicle is never at rest: no gyro bias window, the predecessor's estimate.
+    const auto& q = resume->attitude_wxyz;
+    const auto& b = resume->gyro_bias_rad_s;
+    imu.seed(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(b[0], b[1], b[2]));
+  }
 
   std::unique_ptr<std::FILE, FileCloser> record_file;
   std::unique_ptr<CycleCsvRecorder> recorder;
@@ -137,6 +187,9 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   RingSink sink(records);
   MonotonicClock clock;
   LoopCore core(core_config, clock, imu, esc, commands, sink);
+  if (resume) {
+    (void)commands.tryPush(Command{.kind = CommandKind::kResumeInFlight});
+  }
 
   const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;
   RealtimeLoop<LoopCore> loop(core, period_ns, faults);
@@ -189,6 +242,16 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
     }
     loop.run(stop);
   });
+  supervisor.watch({.progress =
+                        [&loop] {
+                          return LoopProgress{.cycles = loop.cycles(),
+                                              .late_wakeups = loop.lateWakeups(),
+                                              .missed_periods = loop.missedPeriods()};
+                        },
+                    .latest = [&board]() -> std::optional<CycleRecord> {
+                      const auto latest = board.latest();
+                      return latest ? std::optional<CycleRecord>(latest->cycle) : std::nullopt;
+                    }});
   logMessage(LOG_INFO, "running on " + config.can.interface + " at " +
                            std::to_string(config.loop.rate_hz) + " Hz, IMU " +
                            config.imu.spi_device + ", command socket " +
@@ -196,8 +259,10 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
+  supervisor.stopping();
   stop.store(true);
   loop_thread.join();
+  supervisor.stop();
   server.stop();
   telemetry.stop();
   if (dds) {

@@ -43,6 +43,7 @@ class ModelImu final : public ImuSource {
 
   emu::Icm42688Model& model() noexcept { return model_; }
   const ImuPipeline& pipeline() const noexcept { return pipeline_; }
+  ImuPipeline& pipeline() noexcept { return pipeline_; }
 
  private:
   std::int64_t period_ns_;

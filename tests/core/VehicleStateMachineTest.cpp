@@ -52,7 +52,8 @@ VehicleStateMachine machineIn(VehicleState state) {
 }
 
 TEST(VehicleStateMachine, EveryCommandHasARuleInEveryState) {
-  for (const Trigger trigger : {Trigger::kArm, Trigger::kDisarm, Trigger::kKill}) {
+  for (const Trigger trigger :
+       {Trigger::kArm, Trigger::kDisarm, Trigger::kKill, Trigger::kResumeInFlight}) {
     for (const VehicleState state : kStates) {
       EXPECT_NE(VehicleStateMachine::findRule(trigger, state), nullptr)
           << static_cast<int>(trigger) << " in " << toString(state);
@@ -264,6 +265,56 @@ TEST(Records, EveryEnumeratorHasItsOwnName) {
   }
   EXPECT_EQ(names.size(), static_cast<std::size_t>(Reason::kInvalidSetpoint) + 1U);
   EXPECT_STREQ(toString(static_cast<VehicleState>(200)), "?");
+}
+
+TEST(VehicleStateMachine, ResumeInFlightArmsOnlyFromDisarmedThroughTheArmGuard) {
+  struct Case {
+    VehicleState from;
+    VehicleInputs inputs;
+    VehicleState to;
+    Reason refused;  // kNone: accepted
+  };
+  const std::array<Case, 6> cases{{
+      {VehicleState::kDisarmed, kHealthy, VehicleState::kArmed, Reason::kNone},
+      {VehicleState::kDisarmed, VehicleInputs{}, VehicleState::kDisarmed, Reason::kImuNotReady},
+      {VehicleState::kDisarmed, VehicleInputs{.esc_stale_mask = 1, .imu_ready = true},
+       VehicleState::kDisarmed, Reason::kEscStale},
+      {VehicleState::kArmed, kHealthy, VehicleState::kArmed, Reason::kAlreadyArmed},
+      {VehicleState::kFailsafe, kHealthy, VehicleState::kFailsafe, Reason::kAlreadyArmed},
+      {VehicleState::kKilled, kHealthy, VehicleState::kKilled, Reason::kKilled},
+  }};
+  for (const Case& c : cases) {
+    VehicleStateMachine machine = machineIn(c.from);
+    EXPECT_EQ(machine.armBlockedBy(c.inputs) == Reason::kNone,
+              c.inputs.imu_ready && c.inputs.esc_stale_mask == 0);
+    Events sink;
+    machine.handleCommand(command(CommandKind::kResumeInFlight), c.inputs, 2'000, sink);
+    EXPECT_EQ(machine.state(), c.to) << toString(c.from);
+    ASSERT_FALSE(sink.events.empty());
+    const EventRecord& reply = sink.events.back();
+    if (c.refused == Reason::kNone) {
+      ASSERT_EQ(sink.events.size(), 2U);
+      EXPECT_EQ(sink.events[0].kind, EventKind::kStateChanged);
+      EXPECT_EQ(sink.events[0].reason, Reason::kResumedInFlight);
+      EXPECT_EQ(reply.kind, EventKind::kCommandAccepted);
+      EXPECT_EQ(reply.reason, Reason::kResumedInFlight);
+      // The same entry actions as an operator's arm: announce, then zero commands.
+      const EntryActions actions = machine.takeEntryActions();
+      EXPECT_TRUE(actions.announce_arming);
+      EXPECT_TRUE(actions.zero_all_motors);
+    } else {
+      ASSERT_EQ(sink.events.size(), 1U);
+      EXPECT_EQ(reply.kind, EventKind::kCommandRefused);
+      EXPECT_EQ(reply.reason, c.refused);
+    }
+  }
+  // After shutdown nothing arms, a resume neither.
+  VehicleStateMachine machine;
+  Events sink;
+  machine.handleObservation(Trigger::kShutdown, kHealthy, 0, sink);
+  EXPECT_EQ(machine.armBlockedBy(kHealthy), Reason::kShutdown);
+  machine.handleCommand(command(CommandKind::kResumeInFlight), kHealthy, 1, sink);
+  EXPECT_EQ(machine.state(), VehicleState::kDisarmed);
 }
 
 }  // namespace

@@ -37,3 +37,9 @@ qrecover_add_gtest(cycle_csv_recorder_test
   SOURCES cycle_csv_recorder_test.cpp
   LIBS qrecover_shell
   LABELS unit)
+
+# The flight-state file and the systemd service thread's decisions (watchdog, READY, STATUS).
+qrecover_add_gtest(flight_state_test
+  SOURCES flight_state_test.cpp
+  LIBS qrecover_shell
+  LABELS unit)

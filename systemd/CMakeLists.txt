@@ -1,0 +1,27 @@
+# `cmake --install`: the programs a vehicle or a bench runs, the configuration and its guard
+# table, the systemd units, the user, the udev rule and the CAN network. The units name
+# /usr/bin/...: install with CMAKE_INSTALL_PREFIX=/usr (the default of a package build).
+include(GNUInstallDirs)
+
+install(TARGETS qrecoverd qrecoverctl qrecover-esc qrecover-emu
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# /etc/qrecover: the shipped configuration and the guard table computed for it (the table's
+# path in the config, reachability.guard_table, is relative to the config's directory). An
+# operator's edited qrecoverd.toml is a conffile of the package.
+install(FILES ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml ${CMAKE_SOURCE_DIR}/config/guard_recovery.qrt
+        DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/qrecover)
+
+install(FILES qrecoverd.service qrecover-emu.service DESTINATION lib/systemd/system)
+install(FILES sysusers.d/qrecover.conf DESTINATION lib/sysusers.d)
+install(FILES udev/60-qrecover-spidev.rules DESTINATION lib/udev/rules.d)
+install(FILES network/80-qrecover-can.network DESTINATION lib/systemd/network)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sysctl.d)
+  install(DIRECTORY sysctl.d/ DESTINATION lib/sysctl.d FILES_MATCHING PATTERN "*.conf")
+endif()
+
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/tools/emulator/scenarios/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/qrecover/scenarios FILES_MATCHING PATTERN "*.toml")
+install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/docs/OPERATIONS.md
+              ${CMAKE_SOURCE_DIR}/docs/CONFIG.md ${CMAKE_SOURCE_DIR}/docs/FAULTS.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -1,0 +1,153 @@
+// The in-flight resume (CommandKind::kResumeInFlight): what a daemon restarted by systemd does when
+// its predecessor died armed in flight. It waits for the IMU and the ESCs, arms straight into
+// RECOVERY, gives every ESC its zero command first, and never arms after its window or against
+// an operator's command.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdint>
+
+#include "tests/core/CollectingSink.hpp"
+#include "tests/core/LoopHarness.hpp"
+#include "tests/core/ModelImu.hpp"
+
+namespace qrecover::daemon::test {
+namespace {
+
+using Harness = LoopHarness<CollectingSink>;
+
+Command resumeCommand() {
+  return Command{.kind = CommandKind::kResumeInFlight, .request_id = 0};
+}
+
+std::vector<EventRecord> stateChanges(Harness& h) {
+  return h.sink().events(EventKind::kStateChanged);
+}
+
+TEST(LoopResume, WaitsForTheEscsThenArmsStraightIntoRecovery) {
+  Harness h;
+  // Sent before the first cycle, as the shell does; motor 3 has not reported yet.
+  h.esc(2).setSilent(true);
+  ASSERT_TRUE(h.push(resumeCommand()));
+  h.steps(100);
+  EXPECT_EQ(h.core().state(), VehicleState::kDisarmed);
+  EXPECT_EQ(h.sink().lastCycle().esc_stale_mask, 0b0100U);
+  // Waiting is silent: no refusal while the ESCs come up.
+  h.esc(2).setSilent(false);
+  int cycles = 0;
+  while (h.core().state() == VehicleState::kDisarmed && cycles < 500) {
+    h.step();
+    ++cycles;
+  }
+  ASSERT_EQ(h.core().state(), VehicleState::kArmed);
+  EXPECT_TRUE(h.sink().events(EventKind::kCommandRefused).empty());
+
+  const auto changes = stateChanges(h);
+  ASSERT_EQ(changes.size(), 1U);
+  EXPECT_EQ(changes[0].from, VehicleState::kDisarmed);
+  EXPECT_EQ(changes[0].reason, Reason::kResumedInFlight);
+  const auto accepted = h.sink().events(EventKind::kCommandAccepted);
+  ASSERT_EQ(accepted.size(), 1U);
+  EXPECT_EQ(accepted[0].reason, Reason::kResumedInFlight);
+  const auto modes = h.sink().events(EventKind::kModeChanged);
+  ASSERT_EQ(modes.size(), 1U);
+  EXPECT_EQ(modes[0].mode_from, control::FlightMode::kNormal);
+  EXPECT_EQ(modes[0].mode_to, control::FlightMode::kRecovery);
+  EXPECT_EQ(modes[0].mode_cause, control::ModeCause::kResumed);
+  EXPECT_EQ(h.core().mode(), control::FlightMode::kRecovery);
+
+  // The ESCs spin only after ArmingStatus 255 and a zero command (AM32 stopped on its timeout
+  // when the old daemon died); then the recovery controller flies them.
+  h.steps(3);
+  for (std::size_t motor = 0; motor < 4; ++motor) {
+    EXPECT_TRUE(h.esc(motor).armed()) << motor;
+    EXPECT_EQ(h.esc(motor).ignoredCommands(), 0U) << motor;
+  }
+  EXPECT_GT(h.sink().lastCycle().collective_setpoint_n, 0.0F);
+  // Level and still (ReadyImu): the target set is reached, and NORMAL then holds level hover
+  // under control rather than idling as on the ground.
+  h.steps(200);
+  EXPECT_EQ(h.core().mode(), control::FlightMode::kNormal);
+  EXPECT_EQ(h.core().state(), VehicleState::kArmed);
+  EXPECT_GT(h.sink().lastCycle().collective_setpoint_n, 0.0F);
+  for (std::size_t motor = 0; motor < 4; ++motor) {
+    EXPECT_TRUE(h.esc(motor).spinning()) << motor;
+  }
+}
+
+TEST(LoopResume, RefusedAfterItsWindowAndNeverArmsLater) {
+  Harness h;
+  h.imu().setReady(false);
+  ASSERT_TRUE(h.push(resumeCommand()));
+  h.steps(999);  // the window is 1 s
+  EXPECT_TRUE(h.sink().events(EventKind::kCommandRefused).empty());
+  h.steps(2);
+  const auto refused = h.sink().events(EventKind::kCommandRefused);
+  ASSERT_EQ(refused.size(), 1U);
+  EXPECT_EQ(refused[0].reason, Reason::kImuNotReady);
+  h.imu().setReady(true);
+  h.steps(500);
+  EXPECT_EQ(h.core().state(), VehicleState::kDisarmed);
+  EXPECT_TRUE(stateChanges(h).empty());
+  for (const CycleRecord& cycle : h.sink().cycles()) {
+    EXPECT_EQ(cycle.command, (std::array<std::int16_t, 4>{})) << cycle.cycle;
+  }
+}
+
+TEST(LoopResume, AnOperatorCommandFirstCancelsIt) {
+  Harness h;
+  h.imu().setReady(false);
+  ASSERT_TRUE(h.push(resumeCommand()));
+  h.steps(10);
+  h.send(CommandKind::kDisarm, 5);
+  h.step();
+  h.imu().setReady(true);
+  h.steps(100);
+  EXPECT_EQ(h.core().state(), VehicleState::kDisarmed);
+  const auto refused = h.sink().events(EventKind::kCommandRefused);
+  ASSERT_EQ(refused.size(), 2U);
+  EXPECT_EQ(refused[0].reason, Reason::kOperator);  // the resume, overruled
+  EXPECT_EQ(refused[0].request_id, 0U);
+  EXPECT_EQ(refused[1].reason, Reason::kNotArmed);  // the disarm itself
+  EXPECT_EQ(refused[1].request_id, 5U);
+}
+
+TEST(LoopResume, WithRecoveryOffItResumesInNormalFlight) {
+  config::Config config = benchConfig();
+  config.recovery.enabled = false;
+  Harness h(config);
+  ASSERT_TRUE(h.push(resumeCommand()));
+  h.steps(200);
+  EXPECT_EQ(h.core().state(), VehicleState::kArmed);
+  EXPECT_EQ(h.core().mode(), control::FlightMode::kNormal);
+  EXPECT_TRUE(h.sink().events(EventKind::kModeChanged).empty());
+  EXPECT_GT(h.sink().lastCycle().collective_setpoint_n, 0.0F);
+}
+
+TEST(LoopResume, ASeededImuIsReadyWithoutTheWindowAtRest) {
+  config::Config config = benchConfig();
+  config.imu.gyro_calibration_s = 2.0;
+  LoopHarness<CollectingSink, ModelImu> h(config);
+  const Eigen::Quaterniond tilted(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()));
+  h.imu().pipeline().seed(tilted, Eigen::Vector3d(0.01, -0.02, 0.005));
+  ASSERT_TRUE(h.push(resumeCommand()));
+  int cycles = 0;
+  while (h.core().imu().status != ImuStatus::kReady && cycles < 3000) {
+    h.step();
+    ++cycles;
+  }
+  // The driver's bring-up only (reset, power-up, configure), not the 2 s window.
+  EXPECT_LT(cycles, 200);
+  for (const EventRecord& e : h.sink().events(EventKind::kImuStatusChanged)) {
+    EXPECT_NE(static_cast<ImuStatus>(e.value), ImuStatus::kCalibrating);
+  }
+  EXPECT_NEAR(h.core().imu().gyro_bias_rad_s.x(), 0.01, 1e-6);
+  EXPECT_NEAR(h.core().imu().gyro_bias_rad_s.y(), -0.02, 1e-6);
+  // The predecessor's attitude, not the level one a window at rest would give.
+  EXPECT_NEAR(h.core().imu().attitude.angularDistance(tilted), 0.0, 0.01);
+  h.steps(200);
+  EXPECT_EQ(h.core().state(), VehicleState::kArmed);
+}
+
+}  // namespace
+}  // namespace qrecover::daemon::test
