@@ -68,6 +68,7 @@ enum class Reason : std::uint8_t {
   kImuClipping,        ///< samples at the end of the gyro or accelerometer range
   kImuReset,           ///< the driver reset the sensor
   kEscErrors,          ///< an ESC reported new errors within the hold-off (esc.Status error_count)
+  kResumedInFlight,    ///< a restarted daemon took over a vehicle its predecessor flew
 };
 
 struct CycleRecord {
