@@ -182,6 +182,7 @@ void FakeLoop::handle(const Command& command) {
       state_ = VehicleState::kKilled;
       break;
     case CommandKind::kSetpoint:
+    case CommandKind::kResumeInFlight:  // only the daemon's own start sends it
       break;
   }
   reply.to = state_;
