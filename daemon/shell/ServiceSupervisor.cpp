@@ -16,7 +16,10 @@ std::string staleList(std::uint8_t mask) {
   std::string list;
   for (unsigned motor = 0; motor < 4; ++motor) {
     if ((mask >> motor) & 1U) {
-      list += (list.empty() ? "" : ",") + std::to_string(motor + 1);
+      if (!list.empty()) {  // not ("," or "") + string: a false -Wrestrict of GCC 12 at -O3
+        list += ',';
+      }
+      list += std::to_string(motor + 1);
     }
   }
   return list;

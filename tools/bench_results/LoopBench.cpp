@@ -197,8 +197,10 @@ class BenchCore {
                                      stages_.can_receive_ns,
                                      stages_.ring_push_ns,
                                      (start - world_start) + (world_end - end)};
+      if (core_.state() != daemon::VehicleState::kArmed) {
+        ++unarmed_cycles_;
+      }
       if (measured_ == samples_.size()) {
-        armed_at_end_ = core_.state() == daemon::VehicleState::kArmed;
         stop_.store(true, std::memory_order_relaxed);
       }
     } else if (measured_ == 0 && cycle_ > warmup_limit_) {
@@ -209,7 +211,9 @@ class BenchCore {
   [[nodiscard]] const std::vector<Sample>& samples() const noexcept { return samples_; }
   [[nodiscard]] std::size_t measured() const noexcept { return measured_; }
   [[nodiscard]] std::uint64_t warmupCycles() const noexcept { return measure_from_; }
-  [[nodiscard]] bool armedThroughout() const noexcept { return armed_at_end_ && measured_ > 0; }
+  [[nodiscard]] bool armedThroughout() const noexcept {
+    return measured_ > 0 && unarmed_cycles_ == 0;
+  }
   [[nodiscard]] rt::SpscRing<daemon::Record>& records() noexcept { return records_; }
   /// The shell's late wake-ups and missed periods when the measurement began.
   [[nodiscard]] std::uint64_t lateAtStart() const noexcept { return late_at_start_; }
@@ -230,8 +234,12 @@ class BenchCore {
   }
 
   void operate() noexcept {
-    if (!arm_sent_ && core_.imu().status == daemon::ImuStatus::kReady) {
-      arm_sent_ = commands_.tryPush({.kind = daemon::CommandKind::kArm, .request_id = 1});
+    // Again every second while refused before the measurement (an ESC not yet heard from, say).
+    const bool ask = !arm_sent_ || (measure_from_ == 0 && cycle_ % 1000 == 0 &&
+                                    core_.state() != daemon::VehicleState::kArmed);
+    if (ask && core_.imu().status == daemon::ImuStatus::kReady) {
+      arm_sent_ =
+          commands_.tryPush({.kind = daemon::CommandKind::kArm, .request_id = 1}) || arm_sent_;
     }
     if (arm_sent_ && cycle_ % 20 == 0) {
       (void)commands_.tryPush(setpoint_);
@@ -289,7 +297,7 @@ class BenchCore {
   std::uint64_t missed_at_start_ = 0;
   std::uint64_t late_at_start_ = 0;
   bool arm_sent_ = false;
-  bool armed_at_end_ = false;
+  std::uint64_t unarmed_cycles_ = 0;  // measured cycles that ended not ARMED
 };
 
 /// The daemon's telemetry thread stands in: drains the ring every millisecond, counts the events

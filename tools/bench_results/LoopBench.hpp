@@ -63,7 +63,7 @@ struct LoopBenchReport {
   std::uint64_t esc_stale_events = 0;
   std::uint64_t overrun_events = 0;
   std::uint64_t records_dropped = 0;  ///< the ring was full
-  bool armed_throughout = false;      ///< armed at the start and the end of the measured window
+  bool armed_throughout = false;      ///< ARMED at the end of every measured cycle
 };
 
 /// Runs the loop on the calling thread (made real-time for the run) and measures it.
