@@ -6,11 +6,11 @@ include(GNUInstallDirs)
 install(TARGETS qrecoverd qrecoverctl qrecover-esc qrecover-emu
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# /etc/qrecover: the shipped configuration and the guard table computed for it (the table's
-# path in the config, reachability.guard_table, is relative to the config's directory). An
-# operator's edited qrecoverd.toml is a conffile of the package.
+# /etc/qrecover, whatever the prefix (qrecoverd's default --config is /etc/qrecover/qrecoverd.toml):
+# the shipped configuration and the guard table computed for it (reachability.guard_table is
+# relative to the config's directory). An operator's edited qrecoverd.toml is a conffile.
 install(FILES ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml ${CMAKE_SOURCE_DIR}/config/guard_recovery.qrt
-        DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/qrecover)
+        DESTINATION /etc/qrecover)
 
 install(FILES qrecoverd.service qrecover-emu.service DESTINATION lib/systemd/system)
 install(FILES sysusers.d/qrecover.conf DESTINATION lib/sysusers.d)

@@ -85,7 +85,8 @@ std::string flightStatePath() {
 }
 
 // The predecessor's state file, read (and removed: it is used once) before anything slow.
-std::optional<FlightState> takePredecessorFlightState(const std::string& path) {
+std::optional<FlightState> takePredecessorFlightState(const std::string& path,
+                                                      std::int64_t max_age_ns) {
   if (path.empty()) {
     return std::nullopt;
   }
@@ -95,11 +96,12 @@ std::optional<FlightState> takePredecessorFlightState(const std::string& path) {
     return std::nullopt;
   }
   const std::int64_t age_ns = monotonicNowNs() - state->written_ns;
-  if (!resumesInFlight(state, monotonicNowNs())) {
+  if (!resumesInFlight(state, monotonicNowNs(), max_age_ns)) {
     logMessage(LOG_NOTICE, std::string("found the state file of a daemon that was ") +
                                toString(state->state) + ", written " +
                                std::to_string(age_ns / 1'000'000) +
-                               " ms ago: not resuming (only within 1 s and armed in flight)");
+                               " ms ago: not resuming (only within " +
+                               std::to_string(max_age_ns / 1'000'000) + " ms and armed in flight)");
     return std::nullopt;
   }
   logMessage(LOG_WARNING, std::string("the previous daemon died armed in flight (") +
@@ -120,13 +122,17 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   const TestFaults& faults = options.faults;
   const sigset_t stop_signals = blockStopSignals();
   const std::string flight_state_path = flightStatePath();
-  const std::optional<FlightState> resume = takePredecessorFlightState(flight_state_path);
+  const std::int64_t resume_within_ns =
+      options.test_resume_within_ns > 0 ? options.test_resume_within_ns : kFlightStateMaxAgeNs;
+  const std::optional<FlightState> resume =
+      takePredecessorFlightState(flight_state_path, resume_within_ns);
   ServiceSupervisor supervisor({.flight_state_path = flight_state_path});
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
   // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
   // or another airframe than this config, and the daemon does not start (it could not arm).
   // Checked first, before any device is opened.
   LoopCoreConfig core_config = loopCoreConfigFrom(config);
+  core_config.resume_window_ns = resume_within_ns;
   RecoveryGuardLoad guard;
   if (config.recovery.enabled) {
     guard = loadRecoveryGuard(config, options.config_path);

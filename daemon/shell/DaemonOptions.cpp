@@ -19,6 +19,7 @@ const char* const kDaemonUsage =
     "Test-only (break the loop on purpose; never use on a vehicle):\n"
     "  --test-only-stall-at-cycle N --test-only-stall-ms MS   sleep MS in cycle N\n"
     "  --test-only-burn-us US                                 busy-wait US every cycle\n"
+    "  --test-only-resume-within-ms MS  resume in flight from a state file up to MS old\n"
     "\n"
     "Arm, disarm and kill with qrecoverctl over the command socket.\n";
 
@@ -61,6 +62,8 @@ std::optional<DaemonOptions> parseDaemonOptions(int argc, const char* const* arg
       options.faults.stall_ns = number * 1'000'000;
     } else if (arg == "--test-only-burn-us" && parseNumber(value, number)) {
       options.faults.burn_ns = number * 1'000;
+    } else if (arg == "--test-only-resume-within-ms" && parseNumber(value, number)) {
+      options.test_resume_within_ns = number * 1'000'000;
     } else {
       error = "unknown option or bad value: " + std::string(arg) + " " + std::string(value);
       return std::nullopt;

@@ -143,14 +143,15 @@ std::optional<FlightState> readFlightState(const std::string& path) {
   return parseFlightState(std::string_view(buffer.data(), size));
 }
 
-bool resumesInFlight(const std::optional<FlightState>& state, std::int64_t now_ns) noexcept {
+bool resumesInFlight(const std::optional<FlightState>& state, std::int64_t now_ns,
+                     std::int64_t max_age_ns) noexcept {
   if (!state) {
     return false;
   }
   const std::int64_t age_ns = now_ns - state->written_ns;
   const bool armed =
       state->state == VehicleState::kArmed || state->state == VehicleState::kFailsafe;
-  return armed && age_ns >= 0 && age_ns <= kFlightStateMaxAgeNs;
+  return armed && age_ns >= 0 && age_ns <= max_age_ns;
 }
 
 }  // namespace qrecover::daemon

@@ -57,8 +57,8 @@ bool writeFlightState(const std::string& path, const FlightState& state, std::st
 [[nodiscard]] std::optional<FlightState> readFlightState(const std::string& path);
 
 /// Whether a successor that read `state` at `now_ns` resumes in flight: a complete file, written
-/// at most kFlightStateMaxAgeNs before (and not in the future), with the vehicle armed.
-[[nodiscard]] bool resumesInFlight(const std::optional<FlightState>& state,
-                                   std::int64_t now_ns) noexcept;
+/// at most `max_age_ns` before (and not in the future), with the vehicle armed.
+[[nodiscard]] bool resumesInFlight(const std::optional<FlightState>& state, std::int64_t now_ns,
+                                   std::int64_t max_age_ns = kFlightStateMaxAgeNs) noexcept;
 
 }  // namespace qrecover::daemon

@@ -87,6 +87,7 @@ TEST(FlightState, ResumesOnlyWithinOneSecondAndArmed) {
   EXPECT_FALSE(resumesInFlight(state, kWritten + kFlightStateMaxAgeNs + 1));
   EXPECT_FALSE(resumesInFlight(state, kWritten - 1)) << "from the future: another boot's";
   EXPECT_FALSE(resumesInFlight(std::nullopt, kWritten));
+  EXPECT_TRUE(resumesInFlight(state, kWritten + 5'000'000'000, 5'000'000'000)) << "test-only";
   state.state = VehicleState::kFailsafe;
   EXPECT_TRUE(resumesInFlight(state, kWritten + 1));
   state.state = VehicleState::kDisarmed;
@@ -102,6 +103,7 @@ TEST(LoopHealth, HealthyOnlyWhileCyclesAdvanceWithBoundedMisses) {
   EXPECT_FALSE(check.update({.cycles = 250, .missed_periods = 0})) << "stalled";
   // The test VM: a third of the cycles run, two periods missed per cycle.
   EXPECT_TRUE(check.update({.cycles = 330, .missed_periods = 160}));
+  static_assert(LoopHealthCheck::kMaxMissedPerCycle == 99, "at 1 kHz: at least 10 cycles a second");
   const std::uint64_t limit = LoopHealthCheck::kMaxMissedPerCycle;
   EXPECT_TRUE(check.update({.cycles = 331, .missed_periods = 160 + limit}));
   EXPECT_FALSE(check.update({.cycles = 332, .missed_periods = 160 + 2 * limit + 1}));
