@@ -185,8 +185,7 @@ class BenchCore {
     const std::int64_t start = monotonicNowNs();
     core_.step();
     const std::int64_t end = monotonicNowNs();
-    vehicle_.setEscOutputs({escs_.esc(0).outputCommand(), escs_.esc(1).outputCommand(),
-                            escs_.esc(2).outputCommand(), escs_.esc(3).outputCommand()});
+    vehicle_.takeEscOutputs(escs_);
     const std::int64_t world_end = monotonicNowNs();
     ++cycle_;
     if (measured_ < samples_.size() && measuring()) {
@@ -223,13 +222,7 @@ class BenchCore {
   void advanceWorld(std::int64_t now_ns) noexcept {
     bus_.setTime(now_ns);
     vehicle_.advanceTo(now_ns);
-    const plant::Quadrotor& quad = vehicle_.quadrotor();
-    const std::array<double, 4> rpm = quad.motorSpeedsRpm();
-    const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
-    const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
-    for (std::size_t i = 0; i < emu::EscBank::kEscCount; ++i) {
-      escs_.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
-    }
+    vehicle_.reportRotorsTo(escs_);
     escs_.step(now_ns);
   }
 

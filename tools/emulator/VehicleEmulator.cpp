@@ -28,6 +28,21 @@ VehicleEmulator::VehicleEmulator(plant::ScenarioPlant& plant, const VehicleEmula
   }
 }
 
+void VehicleEmulator::takeEscOutputs(const EscBank& escs) {
+  setEscOutputs({escs.esc(0).outputCommand(), escs.esc(1).outputCommand(),
+                 escs.esc(2).outputCommand(), escs.esc(3).outputCommand()});
+}
+
+void VehicleEmulator::reportRotorsTo(EscBank& escs) const noexcept {
+  const plant::Quadrotor& quad = quadrotor();
+  const std::array<double, 4> rpm = quad.motorSpeedsRpm();
+  const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
+  const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
+  for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
+    escs.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
+  }
+}
+
 void VehicleEmulator::setEscOutputs(const std::array<std::int16_t, 4>& outputs) {
   if (config_.open_loop) {
     return;  // the scenario's command, set by ScenarioPlant, holds

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <optional>
 
+#include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/imu/Icm42688Model.hpp"
 #include "tools/plant/ImuSampler.hpp"
 #include "tools/plant/SampleClock.hpp"
@@ -44,6 +45,11 @@ class VehicleEmulator {
 
   /// The ESC output commands (RawCommand units, 0..8191) of motors 1..4, held until the next call.
   void setEscOutputs(const std::array<std::int16_t, 4>& outputs);
+  /// The four ESCs' current outputs as the motors' commands (setEscOutputs).
+  void takeEscOutputs(const EscBank& escs);
+  /// What the ESCs report in esc.Status from now on: the plant's motor speeds, battery voltage
+  /// and a quarter of its current each.
+  void reportRotorsTo(EscBank& escs) const noexcept;
   /// Brings the plant, the IMU and the register model up to host time now_ns (earlier: no-op).
   void advanceTo(std::int64_t now_ns);
 

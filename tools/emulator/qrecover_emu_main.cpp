@@ -357,22 +357,15 @@ int main(int argc, char** argv) {
         std::printf("qrecover-emu: fault %zu of %zu injected\n", faults.applied(), faults.total());
         std::fflush(stdout);
       }
-      const qrecover::plant::Quadrotor& quad = vehicle.quadrotor();
-      const std::array<double, 4> rpm = quad.motorSpeedsRpm();
-      const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
-      const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
-      for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
-        bank.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
-      }
+      vehicle.reportRotorsTo(bank);
       if (truth) {
-        truth->writeIfDue(now_ns, quad);
+        truth->writeIfDue(now_ns, vehicle.quadrotor());
       }
     }
     bank.step(now_ns);
     {
       const std::lock_guard lock(vehicle_mutex);
-      vehicle.setEscOutputs({bank.esc(0).outputCommand(), bank.esc(1).outputCommand(),
-                             bank.esc(2).outputCommand(), bank.esc(3).outputCommand()});
+      vehicle.takeEscOutputs(bank);
     }
     ++loop.cycles;
     if (trace) {

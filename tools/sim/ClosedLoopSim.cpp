@@ -82,17 +82,10 @@ void ClosedLoopSim::step() {
   bus_.setTime(now_ns);
   vehicle_.advanceTo(now_ns);
   faults_.apply(now_ns, escs_, vehicle_.imuRegisters());
-  const plant::Quadrotor& quad = vehicle_.quadrotor();
-  const std::array<double, 4> rpm = quad.motorSpeedsRpm();
-  const auto voltage_v = static_cast<float>(quad.batteryVoltageV());
-  const auto current_a = static_cast<float>(quad.batteryCurrentA() / 4.0);
-  for (std::size_t i = 0; i < emu::EscBank::kEscCount; ++i) {
-    escs_.esc(i).setRotorTelemetry(rpm[i], voltage_v, current_a);
-  }
+  vehicle_.reportRotorsTo(escs_);
   escs_.step(now_ns);
   core_.step();
-  vehicle_.setEscOutputs({escs_.esc(0).outputCommand(), escs_.esc(1).outputCommand(),
-                          escs_.esc(2).outputCommand(), escs_.esc(3).outputCommand()});
+  vehicle_.takeEscOutputs(escs_);
 }
 
 void ClosedLoopSim::steps(std::int64_t count) {
