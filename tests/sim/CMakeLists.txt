@@ -20,7 +20,7 @@ qrecover_add_gtest(closed_loop_alloc_test
 target_compile_definitions(closed_loop_alloc_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
 
-# States inside the shipped recovery capture set, flown by the recovery controller on the
+# States inside the shipped recovery capture set, flown by the loop core (ClosedLoopSim) on the
 # nonlinear plant, all reach the target within the horizon (issue 6).
 qrecover_add_gtest(guard_falsification_test
   SOURCES GuardFalsificationTest.cpp

@@ -1,11 +1,19 @@
 // Falsification of the recovery capture set (issue 6): states sampled inside the shipped guard
-// table's set, each flown by the shipped recovery controller (AttitudeThrustController, recovery
-// profile, the loop core's own configuration) on the full nonlinear plant (6-DoF rigid body with
-// gyroscopic coupling, motors with their lag from the idling throttle, battery sag, drag), must
-// all reach the recovery target set (tilt <= 3 deg and roll/pitch rates <= 15 deg/s) within the
-// configured horizon. The controller reads the plant's true attitude and rates: the estimator's
-// error is not part of the set's model (its IMU-side tests bound it), so this flies exactly what
-// the set claims.
+// table's set, each flown by qrecoverd's own loop core (its IMU stage on the emulated
+// ICM-42688-P, its estimator, its mode logic, the recovery controller and the allocation, the
+// DroneCAN ESC link to the emulated ESCs) on the full nonlinear plant (6-DoF rigid body with
+// gyroscopic coupling, motors with their lag and restart delay, battery sag, drag, IMU noise),
+// must all reach the recovery target set (tilt <= 3 deg, roll/pitch rates <= 15 deg/s, on the
+// plant's truth) within the configured horizon.
+//
+// How a sampled state is put in front of the loop core: the vehicle is held still at the sampled
+// attitude while the loop core comes up (IMU bring-up, gyro bias at rest, the attitude from
+// gravity), disarmed. At the release it gets the sampled rate, its motors run at the idling
+// throttle (the premise of the guard, which is evaluated in IDLING), and the loop core takes
+// over through its in-flight resume (CommandKind::kResumeInFlight), which enters RECOVERY with
+// the estimate it has. The resume sends its two zero commands first (an AM32 needs them after an
+// arming), so the motors coast a little below idle for 2 ms: slightly harder than the set's
+// premise, never easier.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,52 +21,82 @@
 #include <random>
 
 #include "config/Config.hpp"
-#include "control/AttitudeController.hpp"
-#include "control/AttitudeThrustController.hpp"
 #include "control/FlightModes.hpp"
-#include "daemon/core/LoopCore.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
-#include "tools/plant/Quadrotor.hpp"
+#include "tools/plant/Scenario.hpp"
+#include "tools/sim/ClosedLoopSim.hpp"
+#include "tools/sim/Experiment.hpp"
 
 namespace qrecover::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+constexpr double kHoldS = 1.5;  // > the gyro calibration at rest (ExperimentSpec::hold_s)
 
 struct Flight {
+  bool resumed_in_recovery = false;  ///< the loop core entered RECOVERY at the release
   bool reached = false;
-  double time_s = 0.0;
+  double time_s = 0.0;  ///< release to the target [s]
+  control::GuardState estimate_at_release{};
 };
 
-// One flight from tilt `tilt_rad` about body axis `axis` (0 x, 1 y) at rate `rate_rad_s` about it,
-// heading `yaw_rad`, the motors at the idling throttle (IDLING's), until the target or the horizon.
-Flight fly(const config::Config& config, int axis, double tilt_rad, double rate_rad_s,
-           double yaw_rad, double horizon_s) {
-  const daemon::LoopCoreConfig core = daemon::loopCoreConfigFrom(config);
-  control::AttitudeThrustController controller(core.controller);
-  plant::Quadrotor quad{plant::QuadrotorParams{}};
+// The start: tilt `tilt_rad` about body axis `axis` (0 x, 1 y) after heading `yaw_rad`, turning
+// at `rate_rad_s` about that axis, high above any ground.
+plant::Scenario startingAt(int axis, double tilt_rad, double rate_rad_s, double yaw_rad) {
   const Eigen::Vector3d body_axis = axis == 0 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  plant::RigidBodyState state;
-  state.position_m = {0.0, 0.0, -50.0};
-  state.q_world_from_body =
-      Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt_rad, body_axis);
-  state.rate_rad_s = rate_rad_s * body_axis;
-  quad.setState(state);
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(tilt_rad, body_axis))
+                                .toRotationMatrix();
+  const Eigen::Vector3d ypr = r.eulerAngles(2, 1, 0);  // R = Rz(yaw) Ry(pitch) Rx(roll)
+  plant::Scenario scenario;
+  scenario.source = "falsification";
+  scenario.mode = plant::RunMode::kFree;
+  scenario.ground = false;
+  scenario.position_m = {0.0, 0.0, -50.0};
+  scenario.attitude_rad = {ypr.z(), ypr.y(), ypr.x()};
+  scenario.rate_rad_s = rate_rad_s * body_axis;
+  scenario.duration_s = kHoldS + 2.0;
+  return scenario;
+}
+
+// `inertia_factor`: the plant's inertia over the airframe's, which the set (and the controller)
+// assume; 1 for the real vehicle.
+Flight fly(const config::Config& base, int axis, double tilt_rad, double rate_rad_s, double yaw_rad,
+           double horizon_s, double inertia_factor = 1.0) {
+  plant::Scenario scenario = startingAt(axis, tilt_rad, rate_rad_s, yaw_rad);
+  scenario.physics.mass.inertia_kg_m2 *= inertia_factor;
+  const config::Config config = calibratedFor(base, scenario);
+  Flight flight;
+  ClosedLoopSim sim(config, scenario, {}, kHoldS);
+  const std::int64_t period_ns = 1'000'000'000 / config.loop.rate_hz;
+  const std::int64_t release_ns = sim.nowNs() + static_cast<std::int64_t>(kHoldS * 1e9);
+  while (sim.nowNs() + period_ns < release_ns) {
+    sim.step();
+  }
+  if (sim.core().imu().status != daemon::ImuStatus::kReady) {
+    ADD_FAILURE() << "the IMU stage is not ready after the " << kHoldS << " s hold";
+    return flight;
+  }
+  // The step that releases the vehicle is the one the loop core takes over in.
+  EXPECT_TRUE(sim.command({.kind = daemon::CommandKind::kResumeInFlight, .request_id = 7}));
+  sim.step();
+  flight.resumed_in_recovery = sim.core().state() == daemon::VehicleState::kArmed &&
+                               sim.core().mode() == control::FlightMode::kRecovery;
+  flight.estimate_at_release =
+      control::tiltCoordinates(sim.core().imu().attitude, sim.core().imu().rate_rad_s);
+
+  plant::Quadrotor& quad = sim.quadrotor();
   const double idling = config.recovery.idling_throttle;
   quad.setMotorCommands({idling, idling, idling, idling});
   std::array<double, 4> speeds{};
-  for (int i = 0; i < 4; ++i) {
-    speeds.at(static_cast<std::size_t>(i)) = quad.motor(i).targetSpeedRadS(quad.batteryVoltageV());
+  for (std::size_t i = 0; i < speeds.size(); ++i) {
+    speeds[i] = quad.motor(static_cast<int>(i)).targetSpeedRadS(quad.batteryVoltageV());
   }
   quad.setMotorSpeedsRadS(speeds);
 
-  // RECOVERY's setpoint: level, the heading of the moment it started (LoopCore).
-  const Eigen::Quaterniond setpoint = control::levelAttitudeOf(state.q_world_from_body);
-  const double dt = 1.0 / config.loop.rate_hz;
-  Flight flight;
-  for (double t = 0.0; t <= horizon_s + 1e-9; t += dt) {
-    const plant::RigidBodyState& s = quad.state();
+  for (double t = 0.0; t <= horizon_s + 1e-9; t += 1.0 / config.loop.rate_hz) {
+    const plant::RigidBodyState& s = sim.quadrotor().state();
     const control::GuardState g = control::tiltCoordinates(s.q_world_from_body, s.rate_rad_s);
     if (g.tilt_rad.cwiseAbs().maxCoeff() <= config.recovery.target_tilt_deg * kDeg &&
         g.rate_rad_s.cwiseAbs().maxCoeff() <= config.recovery.target_rate_deg_s * kDeg) {
@@ -66,22 +104,12 @@ Flight fly(const config::Config& config, int axis, double tilt_rad, double rate_
       flight.time_s = t;
       return flight;
     }
-    control::ControlInput in;
-    in.q_world_from_body = s.q_world_from_body;
-    in.rate_rad_s = s.rate_rad_s;
-    in.q_setpoint = setpoint;
-    in.collective_thrust_n = core.hover_thrust_n;
-    in.battery_voltage_v = quad.batteryVoltageV();
-    in.dt_s = dt;
-    in.profile = control::ControlProfile::kRecovery;
-    const control::ControlOutput out = controller.step(in);
-    quad.setMotorCommands(out.command_0_1);
-    quad.advance(dt);
+    sim.step();
   }
   return flight;
 }
 
-TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetWithinTheHorizon) {
+TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetThroughTheLoopCore) {
   const config::Config config = config::defaults();
   const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
   ASSERT_TRUE(guard.table) << guard.error;
@@ -98,6 +126,7 @@ TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetWithinTheHorizon
   int reached = 0;
   int rejected = 0;
   double slowest_s = 0.0;
+  double worst_estimate_error_deg = 0.0;
   while (flown < kSamples) {
     const double th = tilt(rng);
     const double w = rate(rng);
@@ -108,6 +137,10 @@ TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetWithinTheHorizon
     const int axis = flown % 2;
     const Flight f = fly(config, axis, th, w, yaw(rng), horizon_s);
     ++flown;
+    EXPECT_TRUE(f.resumed_in_recovery) << "axis " << axis << " tilt " << th / kDeg;
+    const double estimate_error =
+        std::remainder(f.estimate_at_release.tilt_rad[axis] - th, 2.0 * kPi);
+    worst_estimate_error_deg = std::max(worst_estimate_error_deg, std::abs(estimate_error) / kDeg);
     if (f.reached) {
       ++reached;
       slowest_s = std::max(slowest_s, f.time_s);
@@ -118,16 +151,19 @@ TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetWithinTheHorizon
     }
   }
   std::printf(
-      "falsification: %d states inside the set (%d drawn outside it), %d reached the "
-      "target within %.2f s, slowest %.3f s\n",
-      flown, rejected, reached, horizon_s, slowest_s);
+      "falsification through the loop core: %d states inside the set (%d drawn outside it), %d "
+      "reached the target within %.2f s, slowest %.3f s; the estimate's tilt at the release was "
+      "off by at most %.2f deg\n",
+      flown, rejected, reached, horizon_s, slowest_s, worst_estimate_error_deg);
   EXPECT_EQ(reached, flown);
   EXPECT_GT(rejected, 0) << "the set is not the whole grid: the test can fail";
+  // The takeover starts from the loop core's own estimate: it must have been the sampled state.
+  EXPECT_LT(worst_estimate_error_deg, 2.0);
 }
 
-// The converse, so that the check above can fail: states well outside the set (upside down
-// and turning away from level) are not all captured within the horizon.
-TEST(GuardFalsification, StatesFarOutsideTheSetAreNotAllCaptured) {
+// The converse, so that the check above can fail: a state well outside the set (upside down and
+// turning away from level) is not captured within 0.3 s by the same loop core.
+TEST(GuardFalsification, AStateFarOutsideTheSetIsNotCaptured) {
   const config::Config config = config::defaults();
   const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
   ASSERT_TRUE(guard.table) << guard.error;
@@ -135,7 +171,36 @@ TEST(GuardFalsification, StatesFarOutsideTheSetAreNotAllCaptured) {
   const double w = 900.0 * kDeg;  // away from level
   ASSERT_GT(guard.table->axisValue(th, w), 0.0);
   const Flight f = fly(config, 0, th, w, 0.0, 0.3);
+  EXPECT_TRUE(f.resumed_in_recovery);
   EXPECT_FALSE(f.reached);
+}
+
+// And a vehicle far weaker than the set assumes (three times the inertia: a third of the angular
+// acceleration, far beyond the set's 30 % torque error) misses the target from some states inside
+// the set: the falsification flights see the difference between a true and a false set.
+TEST(GuardFalsification, AVehicleFarWeakerThanTheSetAssumesMissesFromSomeStatesInsideIt) {
+  const config::Config config = config::defaults();
+  const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
+  ASSERT_TRUE(guard.table) << guard.error;
+  std::mt19937_64 rng(7);
+  const double rate_max = config.reachability.rate_max_deg_s * kDeg;
+  std::uniform_real_distribution<double> tilt(-kPi, kPi);
+  std::uniform_real_distribution<double> rate(-rate_max, rate_max);
+  int flown = 0;
+  int missed = 0;
+  while (flown < 40) {
+    const double th = tilt(rng);
+    const double w = rate(rng);
+    if (guard.table->axisValue(th, w) > 0.0) {
+      continue;
+    }
+    const Flight f = fly(config, flown % 2, th, w, 0.0, config.reachability.horizon_s, 3.0);
+    ++flown;
+    missed += f.reached ? 0 : 1;
+  }
+  std::printf("three times the inertia: %d of %d states inside the set missed the target\n", missed,
+              flown);
+  EXPECT_GT(missed, 0);
 }
 
 }  // namespace

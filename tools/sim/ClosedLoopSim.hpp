@@ -61,6 +61,8 @@ class ClosedLoopSim {
   [[nodiscard]] double elapsedS() const noexcept;
   [[nodiscard]] const daemon::LoopCore& core() const noexcept { return core_; }
   [[nodiscard]] const plant::Quadrotor& quadrotor() const noexcept { return vehicle_.quadrotor(); }
+  /// The plant itself, for tests that set up a physical situation (e.g. motors already running).
+  [[nodiscard]] plant::Quadrotor& quadrotor() noexcept { return plant_.quadrotor(); }
   [[nodiscard]] emu::VehicleEmulator& vehicle() noexcept { return vehicle_; }
   [[nodiscard]] emu::EscBank& escs() noexcept { return escs_; }
   [[nodiscard]] const config::Config& config() const noexcept { return config_; }
