@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <vector>
 
 #include "tests/reach/SetComparison.hpp"
@@ -76,6 +77,55 @@ TEST(AnalyticSetsTest, WrongAuthorityFailsTheCriterion) {
       [](double x1, double x2) { return systems::timeToReachOrigin(x1, x2, 1.0) - 1.3; }, 1.5,
       [](double x1, double x2) { return !fedBySwitchingCurve(x1, x2, 1.0); });
   EXPECT_GT(result.farMismatched, 20U);
+}
+
+// The nodes the criterion above leaves out are not left unchecked: there the error carried along
+// the switching curve (fedBySwitchingCurve) must shrink as the grid is refined (at first order:
+// about the same number of cells at each resolution, half the distance) and stay conservative.
+double worstFedDisplacement(std::size_t nodes, std::size_t* farFalseInside) {
+  auto setup = doubleIntegratorAnalytic<double>(0.0, nodes);
+  setup.options.threads = 2;
+  const Solution<double> solution = solve(setup.problem, setup.options);
+  const Grid& grid = *setup.grid;
+  const auto analytic = [](double x1, double x2) {
+    return systems::timeToReachOrigin(x1, x2, 1.0) - 1.8;
+  };
+  const double step = grid.dx(0) / 4.0;
+  const double limit = 0.3;  // [x units]: 15 cells at 101 nodes
+  const auto steps = static_cast<int>(limit / step);
+  double worst = 0.0;
+  for (std::size_t n = 0; n < grid.totalNodes(); ++n) {
+    const auto x = grid.point(n);
+    const bool inside = analytic(x[0], x[1]) <= 0.0;
+    if (!fedBySwitchingCurve(x[0], x[1], 1.0) || inside == (solution.value[n] <= 0.0)) {
+      continue;
+    }
+    *farFalseInside += inside ? 0U : 1U;
+    double best = limit;
+    for (int a = -steps; a <= steps; ++a) {
+      for (int b = -steps; b <= steps; ++b) {
+        const double r = std::hypot(a * step, b * step);
+        if (r < best && (analytic(x[0] + a * step, x[1] + b * step) <= 0.0) != inside) {
+          best = r;
+        }
+      }
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+TEST(AnalyticSetsTest, NodesFedByTheSwitchingCurveConvergeAsTheGridIsRefined) {
+  std::size_t falseInside = 0;
+  const double coarse = worstFedDisplacement(101, &falseInside);
+  const double fine = worstFedDisplacement(201, &falseInside);
+  std::printf(
+      "double integrator, t = 1.5, nodes fed by the switching curve: worst misclassified node "
+      "%.3f from the analytic boundary at 101 x 101 (%.1f cells), %.3f at 201 x 201 (%.1f cells)\n",
+      coarse, coarse / 0.02, fine, fine / 0.01);
+  EXPECT_GT(coarse, 0.0) << "nothing to converge: the exclusion would not be needed";
+  EXPECT_LT(fine, 0.7 * coarse);
+  EXPECT_EQ(falseInside, 0U) << "the solver put a node inside that the analytic set has outside";
 }
 
 TEST(AnalyticSetsTest, BrakingAvoidSetMatchesOvershootBound) {
