@@ -22,6 +22,13 @@ qrecover_add_gtest(recovery_guard_test
 target_compile_definitions(recovery_guard_test PRIVATE
   QRECOVER_SHIPPED_CONFIG="${PROJECT_SOURCE_DIR}/config/qrecoverd.toml")
 
+# The shipped table's coast model of the motor lag: the lag as a third state, flown from the
+# table's set against the table's worst-case disturbance.
+qrecover_add_gtest(lag_model_test
+  SOURCES LagModelTest.cpp
+  LIBS qrecover_reach_recovery
+  LABELS unit)
+
 # qrecover-reach regenerates the shipped guard table bit for bit from the shipped config, with
 # one thread and with two.
 foreach(threads 1 2)

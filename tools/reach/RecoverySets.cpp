@@ -12,18 +12,6 @@
 namespace qrecover::reach {
 namespace {
 
-systems::RecoveryAxisParams axisParams(const daemon::RecoveryAxisModel& m) {
-  systems::RecoveryAxisParams p;
-  p.attitude_gain_1_s = m.attitude_gain_1_s;
-  p.rate_gain_1_s = m.rate_gain_1_s;
-  p.rate_limit_rad_s = m.rate_limit_rad_s;
-  p.accel_limit_rad_s2 = m.accel_limit_rad_s2;
-  p.torque_error = m.torque_error;
-  p.disturbance_accel_rad_s2 = m.disturbance_accel_rad_s2;
-  p.hysteresis_tilt_rad = m.hysteresis_tilt_rad;
-  return p;
-}
-
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -47,6 +35,18 @@ std::size_t countBoth(const std::vector<float>& a, const std::vector<float>& b) 
 
 }  // namespace
 
+systems::RecoveryAxisParams recoveryAxisParams(const daemon::RecoveryAxisModel& m) {
+  systems::RecoveryAxisParams p;
+  p.attitude_gain_1_s = m.attitude_gain_1_s;
+  p.rate_gain_1_s = m.rate_gain_1_s;
+  p.rate_limit_rad_s = m.rate_limit_rad_s;
+  p.accel_limit_rad_s2 = m.accel_limit_rad_s2;
+  p.torque_error = m.torque_error;
+  p.disturbance_accel_rad_s2 = m.disturbance_accel_rad_s2;
+  p.hysteresis_tilt_rad = m.hysteresis_tilt_rad;
+  return p;
+}
+
 RecoverySets computeRecoverySets(const config::Config& config, std::size_t threads,
                                  bool with_idling) {
   const daemon::RecoveryAxisModel roll = daemon::recoveryAxisModel(config, 0);
@@ -68,7 +68,7 @@ RecoverySets computeRecoverySets(const config::Config& config, std::size_t threa
   options.threads = threads;
 
   auto capture =
-      recoveryCapture<float>(axisParams(roll), grid, target, roll.horizon_s - roll.coast_s);
+      recoveryCapture<float>(recoveryAxisParams(roll), grid, target, roll.horizon_s - roll.coast_s);
   auto start = std::chrono::steady_clock::now();
   Solution<float> solution = solve(capture.problem, options);
   sets.captureSeconds = secondsSince(start);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "config/Config.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "tools/reach/Grid.hpp"
 #include "tools/reach/Png.hpp"
 #include "tools/reach/RecoveryProblems.hpp"
@@ -27,6 +28,9 @@ struct RecoverySets {
   std::vector<std::byte> table;  ///< the guard table file
   RecoveryTarget target;
 };
+
+/// The solver's per-axis model from the loop core's (daemon::recoveryAxisModel).
+systems::RecoveryAxisParams recoveryAxisParams(const daemon::RecoveryAxisModel& model);
 
 /// Throws std::invalid_argument if roll and pitch would need different tables.
 RecoverySets computeRecoverySets(const config::Config& config, std::size_t threads,
