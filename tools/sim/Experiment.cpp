@@ -56,6 +56,9 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
   std::int64_t start_ns = 0;
   ClosedLoopSim* sim_ptr = nullptr;
   const auto observer = [&](const daemon::Record& r) {
+    if (spec.on_record) {
+      spec.on_record(r);
+    }
     if (r.kind != daemon::Record::Kind::kEvent || sim_ptr == nullptr) {
       return;
     }
@@ -97,6 +100,9 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
       sim.command(setpoint);
     }
     sim.step();
+    if (spec.on_step) {
+      spec.on_step(sim.nowNs(), sim.quadrotor());
+    }
     if (sim.elapsedS() <= release_s) {
       result.armed = sim.core().state() == daemon::VehicleState::kArmed;
       continue;

@@ -6,12 +6,16 @@
 // end. What happens is measured on the plant's truth and the loop's records: the impact, the mode
 // sequence, the time from the impact to the recovery target set, the peak tilt and rate, the
 // altitude lost, a crash (the ground touched).
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "config/Config.hpp"
 #include "control/FlightModes.hpp"
 #include "daemon/core/Command.hpp"
+#include "daemon/core/Records.hpp"
+#include "tools/plant/Quadrotor.hpp"
 #include "tools/plant/Scenario.hpp"
 
 namespace qrecover::sim {
@@ -27,6 +31,11 @@ struct ExperimentSpec {
   /// calibration would leave it (an uncalibrated 20 mg bias tilts level flight by 1.1 deg and, with
   /// no position control, flies the vehicle back into the wall).
   bool calibrate_accelerometer = true;
+  /// Every record the loop core publishes, in order (qrecover-sim --record); may be empty.
+  std::function<void(const daemon::Record&)> on_record;
+  /// The plant after every loop period, at the loop's clock [ns] (qrecover-sim --truth); may be
+  /// empty.
+  std::function<void(std::int64_t time_ns, const plant::Quadrotor&)> on_step;
 };
 
 struct ModeStep {

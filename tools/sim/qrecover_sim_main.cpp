@@ -2,20 +2,25 @@
 // (tools/sim/Experiment.hpp): the vehicle held while the daemon comes up and arms, then released
 // toward the wall of a scenario. Prints the mode timeline and the recovery figures.
 //
-//   qrecover-sim [--config FILE] [--baseline] [--after S] SCENARIO.toml
+//   qrecover-sim [--config FILE] [--baseline] [--after S] [--record CSV] [--truth CSV]
+//                SCENARIO.toml
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "config/Config.hpp"
 #include "config/ConfigReport.hpp"
+#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "tools/plant/GroundTruthCsv.hpp"
 #include "tools/sim/Experiment.hpp"
 
 namespace {
 
 int usage() {
   std::fputs(
-      "usage: qrecover-sim [--config FILE] [--baseline] [--after S] SCENARIO.toml\n"
+      "usage: qrecover-sim [--config FILE] [--baseline] [--after S] [--record CSV] [--truth CSV]\n"
+      "                    SCENARIO.toml\n"
       "\n"
       "Flies one collision experiment in process on qrecoverd's loop core and the plant:\n"
       "held still while the IMU comes up and the loop arms and streams a level setpoint at\n"
@@ -25,9 +30,25 @@ int usage() {
       "\n"
       "  --config FILE  qrecoverd.toml (default: the embedded defaults)\n"
       "  --baseline     recovery off: the normal controller alone, PX4-like limits\n"
-      "  --after S      seconds flown after the release (default 3)\n",
+      "  --after S      seconds flown after the release (default 3)\n"
+      "  --record CSV   every cycle record, as qrecoverd --record writes it\n"
+      "  --truth CSV    the plant's ground truth every period, as qrecover-emu --truth writes it\n"
+      "                 (same clock as the record)\n",
       stderr);
   return 2;
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File openForWriting(const std::string& path) {
+  File file(std::fopen(path.c_str(), "w"));
+  if (!file) {
+    std::fprintf(stderr, "qrecover-sim: cannot write %s\n", path.c_str());
+  }
+  return file;
 }
 
 }  // namespace
@@ -37,6 +58,8 @@ int main(int argc, char** argv) {
   spec.config = qrecover::config::defaults();
   std::string scenario_path;
   bool baseline = false;
+  std::string record_path;
+  std::string truth_path;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--baseline") {
@@ -53,6 +76,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "qrecover-sim: --after must be in (0, 60] s\n");
         return 2;
       }
+    } else if (arg == "--record" && i + 1 < argc) {
+      record_path = argv[++i];
+    } else if (arg == "--truth" && i + 1 < argc) {
+      truth_path = argv[++i];
     } else if (!arg.empty() && arg[0] != '-' && scenario_path.empty()) {
       scenario_path = arg;
     } else {
@@ -71,6 +98,27 @@ int main(int argc, char** argv) {
     return 1;
   }
   spec.config.recovery.enabled = !baseline;
+  File record_file;
+  std::unique_ptr<qrecover::daemon::CycleCsvRecorder> recorder;
+  if (!record_path.empty()) {
+    if (record_file = openForWriting(record_path); !record_file) {
+      return 1;
+    }
+    recorder = std::make_unique<qrecover::daemon::CycleCsvRecorder>(record_file.get());
+    spec.on_record = [&](const qrecover::daemon::Record& r) { recorder->consume(r); };
+  }
+  File truth_file;
+  std::unique_ptr<qrecover::plant::GroundTruthCsv> truth;
+  if (!truth_path.empty()) {
+    if (truth_file = openForWriting(truth_path); !truth_file) {
+      return 1;
+    }
+    truth = std::make_unique<qrecover::plant::GroundTruthCsv>(truth_file.get());
+    truth->writeHeader();
+    spec.on_step = [&](std::int64_t time_ns, const qrecover::plant::Quadrotor& plant) {
+      truth->writeRow(time_ns, plant);
+    };
+  }
   const qrecover::sim::ExperimentResult r = qrecover::sim::runExperiment(spec);
   std::printf("qrecover-sim: %s, %s: armed %s, wall hit %.3f s after the release\n",
               scenario_path.c_str(), baseline ? "baseline" : "recovery strategy",
