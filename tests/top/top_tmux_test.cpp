@@ -62,6 +62,38 @@ class TopInTmux : public ::testing::Test {
     return std::nullopt;
   }
 
+  /// The pane's shell: the tty settings before and after `command`, and its exit status shown.
+  std::string shellAround(const std::string& command) const {
+    return "stty -g > " + (dir_ / "stty.before").string() + "; " + command +
+           "; echo \"top exited $?\"; stty -g > " + (dir_ / "stty.after").string() + "; sleep 60";
+  }
+
+  /// After qrecover-top ended: status 0, the main screen back, the cursor shown and the tty as it
+  /// was before; the screen.
+  std::string expectExitedAndRestored() const {
+    const auto after = waitForScreen("top exited", 10s);
+    EXPECT_TRUE(after) << capture();
+    if (!after) {
+      return {};
+    }
+    EXPECT_NE(after->find("top exited 0"), std::string::npos) << *after;
+    EXPECT_EQ(paneFlag("alternate_on"), "0");
+    EXPECT_EQ(paneFlag("cursor_flag"), "1");
+    std::string after_text;
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (after_text.empty() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(50ms);  // the shell writes stty.after right after the echo
+      std::ifstream restored(dir_ / "stty.after");
+      std::getline(restored, after_text);
+    }
+    std::ifstream before(dir_ / "stty.before");
+    std::string before_text;
+    std::getline(before, before_text);
+    EXPECT_FALSE(before_text.empty());
+    EXPECT_EQ(after_text, before_text);
+    return *after;
+  }
+
   std::filesystem::path dir_;
   std::string socket_;
 };
@@ -115,10 +147,8 @@ TEST_F(TopInTmux, ShowsTheLiveValuesPublishedAndRestoresTheTerminalOnQ) {
   Subprocess publisher({TOP_TEST_PUBLISHER_PATH, domain}, (dir_ / "publisher.log").string());
   ASSERT_TRUE(publisher.waitForOutput("publishing", 10s)) << publisher.output();
 
-  const std::string shell = "stty -g > " + (dir_ / "stty.before").string() + "; " +
-                            QRECOVER_TOP_PATH + " --domain " + domain +
-                            " --interface lo; echo \"top exited $?\"; stty -g > " +
-                            (dir_ / "stty.after").string() + "; sleep 60";
+  const std::string shell =
+      shellAround(std::string(QRECOVER_TOP_PATH) + " --domain " + domain + " --interface lo");
   ASSERT_EQ(
       tmux({"new-session", "-d", "-s", "top", "-x", "110", "-y", "40", "sh", "-c", shell}).status,
       0);
@@ -151,31 +181,16 @@ TEST_F(TopInTmux, ShowsTheLiveValuesPublishedAndRestoresTheTerminalOnQ) {
 
   // 'q': status 0, back on the main screen with the cursor shown and the tty as it was.
   tmux({"send-keys", "-t", "top", "q"});
-  const auto after = waitForScreen("top exited", 10s);
-  ASSERT_TRUE(after) << capture();
-  EXPECT_NE(after->find("top exited 0"), std::string::npos) << *after;
-  EXPECT_EQ(after->find("roll"), std::string::npos) << "the dashboard is still on screen\n"
-                                                    << *after;
-  EXPECT_EQ(paneFlag("alternate_on"), "0");
-  EXPECT_EQ(paneFlag("cursor_flag"), "1");
-  std::this_thread::sleep_for(300ms);  // the shell writes stty.after right after the echo
-  std::ifstream before(dir_ / "stty.before");
-  std::ifstream restored(dir_ / "stty.after");
-  std::string before_text;
-  std::string after_text;
-  std::getline(before, before_text);
-  std::getline(restored, after_text);
-  EXPECT_FALSE(before_text.empty());
-  EXPECT_EQ(after_text, before_text);
+  const std::string after = expectExitedAndRestored();
+  EXPECT_EQ(after.find("roll"), std::string::npos) << "the dashboard is still on screen\n" << after;
 }
 
 TEST_F(TopInTmux, SigtermRestoresTheTerminalToo) {
   const std::string domain = std::to_string(200 + getpid() % 30);
   const std::string pid_file = (dir_ / "top.pid").string();
-  const std::string shell = "stty -g > " + (dir_ / "stty.before").string() + "; " +
-                            "sh -c 'echo $$ > " + pid_file + "; exec " + QRECOVER_TOP_PATH +
-                            " --domain " + domain + " --interface lo'; echo \"top exited $?\"; " +
-                            "stty -g > " + (dir_ / "stty.after").string() + "; sleep 60";
+  const std::string shell =
+      shellAround("sh -c 'echo $$ > " + pid_file + "; exec " + QRECOVER_TOP_PATH + " --domain " +
+                  domain + " --interface lo'");
   ASSERT_EQ(
       tmux({"new-session", "-d", "-s", "top", "-x", "90", "-y", "30", "sh", "-c", shell}).status,
       0);
@@ -187,19 +202,7 @@ TEST_F(TopInTmux, SigtermRestoresTheTerminalToo) {
   pid_in >> pid;
   ASSERT_GT(pid, 0);
   ASSERT_EQ(kill(pid, SIGTERM), 0);
-  const auto after = waitForScreen("top exited", 10s);
-  ASSERT_TRUE(after) << capture();
-  EXPECT_NE(after->find("top exited 0"), std::string::npos) << *after;
-  EXPECT_EQ(paneFlag("alternate_on"), "0");
-  EXPECT_EQ(paneFlag("cursor_flag"), "1");
-  std::this_thread::sleep_for(300ms);
-  std::ifstream before(dir_ / "stty.before");
-  std::ifstream restored(dir_ / "stty.after");
-  std::string before_text;
-  std::string after_text;
-  std::getline(before, before_text);
-  std::getline(restored, after_text);
-  EXPECT_EQ(after_text, before_text);
+  expectExitedAndRestored();
 }
 
 }  // namespace
