@@ -6,6 +6,7 @@ QRECOVER_BUILD_PACKAGES=(
   cmake g++ make pkg-config git clang-format
   libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev libfuse3-dev
   cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev
+  tmux python3-matplotlib
 )
 # The fuzz targets (tools/fuzz): libFuzzer comes with clang's compiler-rt.
 QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)

@@ -1,0 +1,3 @@
+# qrecover-plot: a Python 3 script (Debian's python3-matplotlib), installed as it is.
+include(GNUInstallDirs)
+install(PROGRAMS qrecover-plot DESTINATION ${CMAKE_INSTALL_BINDIR})
