@@ -155,13 +155,13 @@ void addHealthLines(const DashboardSnapshot& s, std::vector<std::string>& out) {
              motorMask(h.esc_stale_mask).c_str(), motorMask(h.esc_error_mask).c_str()));
   out.push_back(
       format("          ring drops %llu (cycles %llu, events %llu)  DDS write failures "
-             "%llu  readers %u",
+             "%llu  readers: state %u, event %u",
              static_cast<unsigned long long>(h.ring_dropped_records),
              static_cast<unsigned long long>(h.ring_dropped_cycles),
              static_cast<unsigned long long>(h.ring_dropped_events),
              static_cast<unsigned long long>(h.state_write_failures + h.lite_write_failures +
                                              h.event_write_failures + h.health_write_failures),
-             h.state_readers));
+             h.state_readers, h.event_readers));
 }
 
 }  // namespace
@@ -211,6 +211,8 @@ std::vector<std::string> renderDashboard(const DashboardSnapshot& s, int width) 
     if (line.size() > static_cast<std::size_t>(width)) {
       line.resize(static_cast<std::size_t>(width));
     }
+    line.erase(line.find_last_not_of(' ') +
+               1);  // what the terminal shows anyway; --once is cleaner
   }
   return out;
 }
