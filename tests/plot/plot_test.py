@@ -63,9 +63,10 @@ class PlotWall2p0(unittest.TestCase):
             pixels = matplotlib.image.imread(path)[:, :, :3]
             self.assertEqual(pixels.shape, (750, 1000, 3), name)
             self.assertGreater(float(pixels.var()), 0.005, f"{name} is nearly blank")
-            # Lines are drawn in colour, not only the black of the axes and the text.
+            # Lines are drawn in colour, not only the black of the axes and the text (an empty
+            # figure: 0 such pixels; the trajectory, the sparsest, about 580).
             saturation = pixels.max(axis=2) - pixels.min(axis=2)
-            self.assertGreater(int((saturation > 0.3).sum()), 500, f"{name} has no coloured lines")
+            self.assertGreater(int((saturation > 0.3).sum()), 200, f"{name} has no coloured lines")
             self.assertIn(f"wrote {path}", self.summary)
 
     def test_the_mode_intervals_printed_are_the_records(self):
@@ -104,6 +105,34 @@ class PlotWall2p0(unittest.TestCase):
         self.assertIn(f"{len(north)} rows", line)
         self.assertIn("walls drawn 1", line)
         self.assertIn(f"north {min(north):.3f}..{max(north):.3f} m", line)
+
+
+class PlotBadInput(unittest.TestCase):
+    """A file qrecover-plot cannot read is an error naming the file, the line and the column."""
+
+    def plot(self, text, option):
+        with tempfile.TemporaryDirectory(prefix="qrecover-plot-bad-") as d:
+            path = os.path.join(d, "in.csv")
+            with open(path, "w") as f:
+                f.write(text)
+            run = subprocess.run([sys.executable, os.environ["QRECOVER_PLOT"], option, path,
+                                  "--out", os.path.join(d, "out")], capture_output=True, text=True)
+            return run.returncode, run.stderr.replace(path, "in.csv")
+
+    def test_a_missing_column_is_named(self):
+        status, error = self.plot("time_ns,x_m,y_m\n1,2,3\n", "--truth")
+        self.assertEqual(status, 1)
+        self.assertIn("in.csv: line 1: missing column(s) z_m", error)
+
+    def test_a_cell_that_is_no_number_is_named_with_its_line_past_comments(self):
+        header = ",".join(["time_ns", "mode", "qw", "qx", "qy", "qz", "rate_x", "rate_y",
+                           "rate_z", "accel_n", "accel_e", "accel_d", "horizontal_residual_m_s2",
+                           "cmd1", "cmd2", "cmd3", "cmd4", "rpm1", "rpm2", "rpm3", "rpm4"])
+        good = "1000,NORMAL,1,0,0,0" + ",0" * 15
+        bad = "2000,NORMAL,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,fast,0,0"
+        status, error = self.plot(f"# info header\n{header}\n{good}\n{bad}\n", "--record")
+        self.assertEqual(status, 1, error)
+        self.assertIn("in.csv: line 4: column rpm2: 'fast' is not a number", error)
 
 
 if __name__ == "__main__":
