@@ -114,7 +114,8 @@ TEST(DashboardRender, ShowsTheCyclesValuesInUnitsAPersonReads) {
   EXPECT_NE(lineWith(lines, "rates").find("p   +180.0 deg/s"), std::string::npos) << text;
   EXPECT_NE(text.find("15.25 V"), std::string::npos) << text;
   EXPECT_NE(text.find("qrecoverd 0.1.0 (git abc1234) pid 321"), std::string::npos) << text;
-  EXPECT_NE(text.find("fnv1a64:0123456789abcdef"), std::string::npos) << text;
+  EXPECT_NE(text.find("config fnv1a64:0123456789abcdef  guard table none"), std::string::npos)
+      << text;
   EXPECT_NE(text.find("period 998.0/1000.0/1004.0 us"), std::string::npos) << text;
   EXPECT_NE(text.find("lateness p99 < 50 us  max 123 us (run 456 us)"), std::string::npos) << text;
   EXPECT_NE(text.find("late 7  missed 2"), std::string::npos) << text;
@@ -167,9 +168,19 @@ TEST(DashboardRender, NoLineIsWiderThanTheTerminal) {
       EXPECT_LE(line.size(), static_cast<std::size_t>(width)) << line;
     }
   }
-  // Wide enough, nothing is cut: the longest fault line ends with its last field.
-  const std::string faults = lineWith(renderDashboard(flying(), 250), "faults");
-  EXPECT_NE(faults.find("errors ---4"), std::string::npos) << faults;
+}
+
+TEST(DashboardRender, AtEightyColumnsOnlyTheBarsNarrow) {
+  // An ssh session's default terminal: every field is still there, nothing is cut.
+  const auto wide = renderDashboard(flying(), 250);
+  const auto narrow = renderDashboard(flying(), 80);
+  ASSERT_EQ(wide.size(), narrow.size());
+  for (std::size_t i = 0; i < wide.size(); ++i) {
+    EXPECT_LE(narrow[i].size(), 80U) << narrow[i];
+    if (wide[i].find('[') == std::string::npos) {  // not a motor line
+      EXPECT_EQ(narrow[i], wide[i]);
+    }
+  }
 }
 
 TEST(DashboardRender, ASilentStreamSaysForHowLong) {

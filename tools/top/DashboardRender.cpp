@@ -93,8 +93,8 @@ void addCycleLines(const DashboardSnapshot& s, int width, std::vector<std::strin
   const double age_s = secondsBetween(s.cycle_received_ns, s.now_ns);
   const std::string freshness = age_s > s.stale_after_s
                                     ? format("state_lite: no data for %.1f s", age_s)
-                                    : format("state_lite %.2f s old", age_s);
-  out.push_back(format("vehicle %-8s  mode %-9s  imu %-11s  cycle %llu   %s",
+                                    : format("%.2f s old", age_s);
+  out.push_back(format("vehicle %-8s mode %-9s imu %-11s cycle %llu  %s",
                        vehicleStateName(c.vehicle_state), modeName(c.mode),
                        imuStatusName(c.imu_status), static_cast<unsigned long long>(c.cycle),
                        freshness.c_str()));
@@ -105,7 +105,7 @@ void addCycleLines(const DashboardSnapshot& s, int width, std::vector<std::strin
   out.push_back(format("rates     p %+8.1f deg/s  q %+8.1f deg/s  r %+8.1f deg/s",
                        double{c.rate_rad_s[0]} * kRadToDeg, double{c.rate_rad_s[1]} * kRadToDeg,
                        double{c.rate_rad_s[2]} * kRadToDeg));
-  out.push_back(format("accel     n %+7.2f  e %+7.2f  d %+7.2f m/s2   residual %6.2f m/s2  %s",
+  out.push_back(format("accel     n %+7.2f e %+7.2f d %+7.2f m/s2  residual %6.2f  %s",
                        double{c.accel_world_m_s2[0]}, double{c.accel_world_m_s2[1]},
                        double{c.accel_world_m_s2[2]}, double{c.horizontal_residual_m_s2},
                        c.collision_active
@@ -135,30 +135,29 @@ void addHealthLines(const DashboardSnapshot& s, std::vector<std::string>& out) {
   }
   const telemetry::HealthMsg& h = *s.health;
   const double age_s = secondsBetween(s.health_received_ns, s.now_ns);
+  // Every line within 80 columns: an ssh session's default terminal shows all of it.
   out.push_back(format(
-      "loop      period %.1f/%.1f/%.1f us (min/mean/max)  lateness p99 < %.0f us  max %.0f us "
-      "(run %.0f us)",
+      "loop      period %.1f/%.1f/%.1f us (min/mean/max)  late %llu  missed %llu",
       static_cast<double>(h.period_min_ns) * 1e-3, static_cast<double>(h.period_mean_ns) * 1e-3,
-      static_cast<double>(h.period_max_ns) * 1e-3, static_cast<double>(h.lateness_p99_ns) * 1e-3,
-      static_cast<double>(h.lateness_max_ns) * 1e-3,
-      static_cast<double>(h.lateness_max_ns_run) * 1e-3));
-  out.push_back(format("          late %llu  missed %llu  health %s",
-                       static_cast<unsigned long long>(h.late_wakeups),
-                       static_cast<unsigned long long>(h.missed_periods),
+      static_cast<double>(h.period_max_ns) * 1e-3, static_cast<unsigned long long>(h.late_wakeups),
+      static_cast<unsigned long long>(h.missed_periods)));
+  out.push_back(format("          lateness p99 < %.0f us  max %.0f us (run %.0f us)  health %s",
+                       static_cast<double>(h.lateness_p99_ns) * 1e-3,
+                       static_cast<double>(h.lateness_max_ns) * 1e-3,
+                       static_cast<double>(h.lateness_max_ns_run) * 1e-3,
                        age_s > s.stale_after_s ? format("no data for %.1f s", age_s).c_str()
                                                : format("%.2f s old", age_s).c_str()));
+  out.push_back(format("faults    CAN tx dropped %llu  IMU errors %u  FIFO overflows %u  lost %llu",
+                       static_cast<unsigned long long>(h.can_tx_dropped), h.imu_errors,
+                       h.imu_fifo_overflows, static_cast<unsigned long long>(h.imu_samples_lost)));
   out.push_back(
-      format("faults    CAN tx dropped %llu  IMU errors %u  FIFO overflows %u  lost %llu  "
-             "ESC stale %s  errors %s",
-             static_cast<unsigned long long>(h.can_tx_dropped), h.imu_errors, h.imu_fifo_overflows,
-             static_cast<unsigned long long>(h.imu_samples_lost),
-             motorMask(h.esc_stale_mask).c_str(), motorMask(h.esc_error_mask).c_str()));
-  out.push_back(
-      format("          ring drops %llu (cycles %llu, events %llu)  DDS write failures "
-             "%llu  readers: state %u, event %u",
+      format("          ESC stale %s  errors %s  ring drops %llu (cycles %llu, events %llu)",
+             motorMask(h.esc_stale_mask).c_str(), motorMask(h.esc_error_mask).c_str(),
              static_cast<unsigned long long>(h.ring_dropped_records),
              static_cast<unsigned long long>(h.ring_dropped_cycles),
-             static_cast<unsigned long long>(h.ring_dropped_events),
+             static_cast<unsigned long long>(h.ring_dropped_events)));
+  out.push_back(
+      format("          DDS write failures %llu  readers: state %u, event %u",
              static_cast<unsigned long long>(h.state_write_failures + h.lite_write_failures +
                                              h.event_write_failures + h.health_write_failures),
              h.state_readers, h.event_readers));
@@ -189,8 +188,11 @@ std::vector<std::string> renderDashboard(const DashboardSnapshot& s, int width) 
   width = std::max(width, 1);
   std::vector<std::string> out;
   if (s.info) {
-    out.push_back(format("qrecover-top  %s  qrecoverd %s pid %d  config %s", s.source.c_str(),
-                         s.info->software_version, s.info->pid, s.info->config_hash));
+    out.push_back(format("qrecover-top  %s  qrecoverd %s pid %d", s.source.c_str(),
+                         s.info->software_version, s.info->pid));
+    const auto orNone = [](const char* text) { return text[0] != '\0' ? text : "none"; };
+    out.push_back(format("info      config %s  guard table %s", orNone(s.info->config_hash),
+                         orNone(s.info->guard_table_hash)));
   } else {
     out.push_back(format("qrecover-top  %s  (no rt/qrecover/info yet)", s.source.c_str()));
   }
