@@ -18,3 +18,10 @@ target_compile_definitions(top_tmux_test PRIVATE
   QRECOVER_TOP_PATH="$<TARGET_FILE:qrecover-top>"
   TOP_TEST_PUBLISHER_PATH="$<TARGET_FILE:top_test_publisher>")
 add_dependencies(top_tmux_test qrecover-top top_test_publisher)
+
+qrecover_add_gtest(top_cli_test
+  SOURCES top_cli_test.cpp
+  LIBS qrecover_test_support
+  LABELS unit)
+target_compile_definitions(top_cli_test PRIVATE QRECOVER_TOP_PATH="$<TARGET_FILE:qrecover-top>")
+add_dependencies(top_cli_test qrecover-top)
