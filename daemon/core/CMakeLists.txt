@@ -4,6 +4,7 @@
 add_library(qrecover_loop_core STATIC
   EscMonitor.cpp
   ImuPipeline.cpp
+  ImuSampleStage.cpp
   LoopCore.cpp
   RecoveryGuard.cpp
   Records.cpp

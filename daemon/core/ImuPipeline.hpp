@@ -25,11 +25,8 @@
 #include <array>
 #include <cstdint>
 
+#include "daemon/core/ImuSampleStage.hpp"
 #include "daemon/core/ImuSource.hpp"
-#include "estimation/AttitudeEstimator.hpp"
-#include "estimation/CollisionDetector.hpp"
-#include "estimation/GyroBiasCalibrator.hpp"
-#include "estimation/ImuMounting.hpp"
 #include "spi/SpiBus.hpp"
 #include "spi/icm42688/Icm42688Driver.hpp"
 
@@ -39,12 +36,9 @@ struct Config;
 
 namespace qrecover::daemon {
 
-struct ImuPipelineConfig {
+/// The stage's settings (what qrecover-replay runs without a driver) and the driver's.
+struct ImuPipelineConfig : ImuStageConfig {
   spi::Icm42688DriverConfig driver{};
-  estimation::ImuMountingConfig mounting{};
-  estimation::GyroBiasCalibratorConfig calibration{};
-  estimation::AttitudeEstimatorConfig estimator{};
-  estimation::CollisionDetectorConfig detector{};
 };
 
 /// The pipeline's settings from a validated configuration (loop rate, [imu], [estimator]).
@@ -57,59 +51,33 @@ class ImuPipeline final : public ImuSource {
 
   void update(std::int64_t now_ns, OutputSink& sink) noexcept override;
   void setFlightContext(double expected_thrust_n, bool accelerometer_untrusted) noexcept override {
-    expected_thrust_n_ = expected_thrust_n;
-    accelerometer_untrusted_ = accelerometer_untrusted;
+    stage_.setFlightContext(expected_thrust_n, accelerometer_untrusted);
   }
-  [[nodiscard]] const ImuView& view() const noexcept override { return view_; }
+  [[nodiscard]] const ImuView& view() const noexcept override { return stage_.view(); }
 
   /// Skips the gyro bias window at rest: the first sample starts the estimator from this attitude
   /// (world from body) and bias [rad/s], its accelerometer untrusted. For a daemon restarted in
   /// flight, with its predecessor's last estimate (daemon/shell/FlightStateFile.hpp): a vehicle in
   /// the air is never at rest, so the window would never end. Call before the first update().
   void seed(const Eigen::Quaterniond& attitude, const Eigen::Vector3d& gyro_bias_rad_s) noexcept {
-    seed_attitude_ = attitude.normalized();
-    seed_bias_rad_s_ = gyro_bias_rad_s;
-    seeded_ = true;
+    stage_.seed(attitude, gyro_bias_rad_s);
   }
 
   [[nodiscard]] const spi::Icm42688Driver& driver() const noexcept { return driver_; }
   [[nodiscard]] const estimation::AttitudeEstimator& estimator() const noexcept {
-    return estimator_;
+    return stage_.estimator();
   }
   [[nodiscard]] const estimation::GyroBiasCalibrator& calibrator() const noexcept {
-    return calibrator_;
+    return stage_.calibrator();
   }
-  [[nodiscard]] const estimation::CollisionDetector& detector() const noexcept { return detector_; }
+  [[nodiscard]] const estimation::CollisionDetector& detector() const noexcept {
+    return stage_.detector();
+  }
 
  private:
-  /// The driver's counters, one slot per Reason of an IMU fault.
-  static constexpr std::size_t kFaultKinds = 8;
-  using FaultCounts = std::array<std::uint64_t, kFaultKinds>;
-
-  void take(const spi::Icm42688Sample& raw) noexcept;
-  void setStatus(ImuStatus status, std::int64_t now_ns, OutputSink& sink) noexcept;
-  void reportFaults(const FaultCounts& counts, std::int64_t now_ns, OutputSink& sink) noexcept;
-  [[nodiscard]] FaultCounts faultCounts() const noexcept;
-  void refreshView(const FaultCounts& counts, std::size_t samples) noexcept;
-
   spi::Icm42688Driver driver_;
-  estimation::ImuMounting mounting_;
-  estimation::GyroBiasCalibrator calibrator_;
-  estimation::AttitudeEstimator estimator_;
-  estimation::CollisionDetector detector_;
-  double expected_thrust_n_ = 0.0;
-  bool accelerometer_untrusted_ = false;
-  bool collision_detected_ = false;  // an onset among this cycle's samples
+  ImuSampleStage stage_;
   std::array<spi::Icm42688Sample, spi::Icm42688Driver::kMaxSamplesPerPoll> samples_{};
-  bool calibrated_ = false;
-  bool seeded_ = false;
-  Eigen::Quaterniond seed_attitude_ = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d seed_bias_rad_s_ = Eigen::Vector3d::Zero();
-  ImuView view_{};
-
-  FaultCounts reported_{};
-  std::array<std::int64_t, kFaultKinds> reported_at_ns_{};
-  static constexpr std::int64_t kFaultReportPeriodNs = 1'000'000'000;
 };
 
 }  // namespace qrecover::daemon

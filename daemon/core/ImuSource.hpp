@@ -6,6 +6,7 @@
 // simply ready.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 
 #include "daemon/core/Ports.hpp"
@@ -37,6 +38,11 @@ struct ImuView {
   double collision_peak_m_s2 = 0.0;       ///< the open (or last) event's peak
   double collision_delta_v_m_s = 0.0;     ///< the open (or last) event's velocity change
   std::uint64_t collisions = 0;           ///< events since start
+
+  // This cycle's inputs as the recording keeps them (qrecover-replay).
+  bool driver_running = false;  ///< the driver read the FIFO (not resetting the sensor)
+  /// The first min(samples_this_cycle, kRecordedImuSamples) raw samples.
+  std::array<RawImuSample, kRecordedImuSamples> raw{};
 };
 
 class ImuSource {

@@ -548,7 +548,36 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
     record.accel_world_m_s2[i] = static_cast<float>(imu.accel_world_m_s2[axis]);
     record.gyro_bias_rad_s[i] = static_cast<float>(imu.gyro_bias_rad_s[axis]);
   }
+  recordInputs(record);
   sink_.publish(Record::of(record));
+}
+
+void LoopCore::recordInputs(CycleRecord& record) const noexcept {
+  const auto offset = [&record](std::int64_t time_ns) {
+    return static_cast<std::int32_t>(
+        std::clamp<std::int64_t>(time_ns - record.time_ns, EscFeedback::kStatusTooOld, 0));
+  };
+  const ImuView& imu = imu_.view();
+  record.imu_driver_running = imu.driver_running;
+  record.imu_raw = imu.raw;
+  record.commands_taken = static_cast<std::uint8_t>(pending_count_);
+  for (std::size_t i = 0; i < std::min(pending_count_, kRecordedCommands); ++i) {
+    record.commands[i] = pending_[i];
+  }
+  for (std::size_t motor = 0; motor < can::kMotorCount; ++motor) {
+    const can::EscReport& report = esc_.report(motor);
+    record.esc[motor] =
+        EscFeedback{.status_offset_ns = report.status_seen ? offset(report.status_time_ns)
+                                                           : EscFeedback::kStatusNever,
+                    .voltage_v = report.voltage_v,
+                    .error_count = report.error_count,
+                    .reboots = report.reboots};
+  }
+  const std::uint64_t foreign = esc_.counters().foreign_raw_commands;
+  record.foreign_raw_commands =
+      static_cast<std::uint32_t>(std::min<std::uint64_t>(foreign, UINT32_MAX));
+  record.foreign_raw_command_offset_ns =
+      foreign > 0 ? offset(esc_.lastForeignRawCommandNs()) : EscFeedback::kStatusNever;
 }
 
 VehicleInputs LoopCore::vehicleInputs() const noexcept {

@@ -160,6 +160,8 @@ class LoopCore {
   void sendRawCommand() noexcept;
   void sendBroadcasts(std::int64_t now_ns) noexcept;
   void publishCycle(std::int64_t now_ns) noexcept;
+  /// What the cycle read (raw IMU samples, commands, ESC reports): qrecover-replay's inputs.
+  void recordInputs(CycleRecord& record) const noexcept;
 
   void sendArmingStatus() noexcept;
   [[nodiscard]] VehicleInputs vehicleInputs() const noexcept;

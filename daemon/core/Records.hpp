@@ -4,10 +4,13 @@
 // drains (journal, command-socket replies and status, later DDS).
 // Trivially copyable and fixed-size: the ring copies them without allocation.
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "control/FlightModeTypes.hpp"
+#include "daemon/core/Command.hpp"
 
 namespace qrecover::daemon {
 
@@ -71,6 +74,32 @@ enum class Reason : std::uint8_t {
   kResumedInFlight,    ///< a restarted daemon took over a vehicle its predecessor flew
 };
 
+/// One FIFO sample as the ICM-42688-P driver read it: what qrecover-replay feeds the IMU stage
+/// again (spi::icm42688SampleFromRaw rebuilds the driver's sample bit for bit).
+struct RawImuSample {
+  std::int32_t time_offset_ns = 0;      ///< its time minus the cycle's time_ns [ns], <= 0
+  std::array<std::int16_t, 3> accel{};  ///< FIFO counts, sensor axes (2048 LSB/g)
+  std::array<std::int16_t, 3> gyro{};   ///< FIFO counts, sensor axes (16.4 LSB/(deg/s))
+};
+
+/// What the ESC link knew of one ESC at the end of the cycle's poll: with CycleRecord::esc_rpm,
+/// everything the loop core reads of it (qrecover-replay sends it again as esc.Status frames).
+struct EscFeedback {
+  /// The latest esc.Status's receive time minus the cycle's time_ns [ns]: <= 0, clamped at
+  /// kStatusTooOld; kStatusNever: none received yet.
+  std::int32_t status_offset_ns = kStatusNever;
+  float voltage_v = 0.0F;         ///< [V] as decoded (float16)
+  std::uint32_t error_count = 0;  ///< esc.Status error_count
+  std::uint32_t reboots = 0;      ///< NodeStatus uptime went backwards, cumulative
+  static constexpr std::int32_t kStatusNever = std::numeric_limits<std::int32_t>::min();
+  static constexpr std::int32_t kStatusTooOld = kStatusNever + 1;
+};
+
+/// Samples and commands a CycleRecord carries per cycle; more than these are counted
+/// (imu_samples, commands_taken) but not kept, and such a cycle cannot be replayed exactly.
+inline constexpr std::size_t kRecordedImuSamples = 8;  // 8 kHz ODR at a 1 kHz loop
+inline constexpr std::size_t kRecordedCommands = 4;
+
 struct CycleRecord {
   std::int64_t time_ns = 0;  ///< CLOCK_MONOTONIC at the cycle's start
   std::uint64_t cycle = 0;
@@ -115,6 +144,17 @@ struct CycleRecord {
   float collective_setpoint_n = 0.0F;          ///< after the RECOVERY cut
   bool allocation_saturated = false;           ///< roll/pitch torque did not fit
   float battery_voltage_v = 0.0F;              ///< from the ESCs, 0 if none reported
+
+  // The loop's inputs, for qrecover-replay: the raw IMU samples, the commands and what the ESCs
+  // reported (everything else the core reads is above: the shell's counters).
+  bool imu_driver_running = false;  ///< the driver was reading the FIFO (not resetting)
+  std::array<RawImuSample, kRecordedImuSamples> imu_raw{};  ///< the first min(imu_samples, 8)
+  std::uint8_t commands_taken = 0;  ///< from the command ring this cycle (up to 16)
+  std::array<Command, kRecordedCommands> commands{};  ///< the first min(commands_taken, 4)
+  std::array<EscFeedback, 4> esc{};                   ///< per motor
+  std::uint32_t foreign_raw_commands = 0;  ///< RawCommand transfers heard from another master
+  /// The latest one's receive time minus time_ns [ns], clamped as EscFeedback's; kStatusNever.
+  std::int32_t foreign_raw_command_offset_ns = EscFeedback::kStatusNever;
 };
 
 struct EventRecord {
@@ -159,6 +199,8 @@ struct Record {
   }
 };
 static_assert(std::is_trivially_copyable_v<CycleRecord>);
+// The ring's slot is the larger of the two: the loop's memory is ring_capacity times this.
+static_assert(sizeof(CycleRecord) <= 640);
 static_assert(std::is_trivially_copyable_v<EventRecord>);
 static_assert(std::is_trivially_copyable_v<Record>);
 

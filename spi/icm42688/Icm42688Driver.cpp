@@ -30,6 +30,21 @@ bool atEndOfRange(const std::array<std::int16_t, 3>& raw) noexcept {
 
 }  // namespace
 
+Icm42688Sample icm42688SampleFromRaw(std::int64_t time_ns, const std::array<std::int16_t, 3>& accel,
+                                     const std::array<std::int16_t, 3>& gyro) noexcept {
+  Icm42688Sample s;
+  s.time_ns = time_ns;
+  for (std::size_t k = 0; k < 3; ++k) {
+    s.accel_m_s2[k] = static_cast<float>(accel[k]) * kAccelScale_m_s2;
+    s.gyro_rad_s[k] = static_cast<float>(gyro[k]) * kGyroScale_rad_s;
+  }
+  s.accel_clipped = atEndOfRange(accel);
+  s.gyro_clipped = atEndOfRange(gyro);
+  s.accel_raw = accel;
+  s.gyro_raw = gyro;
+  return s;
+}
+
 Icm42688Driver::Icm42688Driver(SpiBus& bus, const Icm42688DriverConfig& config) noexcept
     : bus_(bus), config_(config) {
   std::uint8_t odr_code = icm::odrCode(config_.odr_hz);
@@ -336,15 +351,9 @@ std::size_t Icm42688Driver::stepRunning(std::int64_t now_ns,
           continue;
         }
         Icm42688Sample& s = out[produced++];
-        s.time_ns = t;
-        for (std::size_t k = 0; k < 3; ++k) {
-          s.accel_m_s2[k] = static_cast<float>(p.accel[k]) * kAccelScale_m_s2;
-          s.gyro_rad_s[k] = static_cast<float>(p.gyro[k]) * kGyroScale_rad_s;
-        }
+        s = icm42688SampleFromRaw(t, p.accel, p.gyro);
         s.temperature_c = static_cast<float>(
             static_cast<double>(p.temperature) / icm::kFifoTempLsbPerDegC + icm::kTempOffsetDegC);
-        s.accel_clipped = atEndOfRange(p.accel);
-        s.gyro_clipped = atEndOfRange(p.gyro);
         counters_.accel_clipped_samples += s.accel_clipped ? 1U : 0U;
         counters_.gyro_clipped_samples += s.gyro_clipped ? 1U : 0U;
       }

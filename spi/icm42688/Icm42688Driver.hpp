@@ -67,13 +67,21 @@ namespace qrecover::spi {
 
 /// One IMU sample in the sensor's own axes, in SI units.
 struct Icm42688Sample {
-  std::int64_t time_ns = 0;           ///< when it was sampled, on the caller's clock [ns]
-  std::array<float, 3> accel_m_s2{};  ///< specific force, sensor axes [m/s^2], +-16 g range
-  std::array<float, 3> gyro_rad_s{};  ///< rates, sensor axes [rad/s], +-2000 deg/s range
-  float temperature_c = 0.0F;         ///< die temperature [degC]
-  bool accel_clipped = false;         ///< an accel axis read +-32767 (end of range)
-  bool gyro_clipped = false;          ///< a gyro axis read +-32767 (end of range)
+  std::int64_t time_ns = 0;                 ///< when it was sampled, on the caller's clock [ns]
+  std::array<float, 3> accel_m_s2{};        ///< specific force, sensor axes [m/s^2], +-16 g range
+  std::array<float, 3> gyro_rad_s{};        ///< rates, sensor axes [rad/s], +-2000 deg/s range
+  float temperature_c = 0.0F;               ///< die temperature [degC]
+  bool accel_clipped = false;               ///< an accel axis read +-32767 (end of range)
+  bool gyro_clipped = false;                ///< a gyro axis read +-32767 (end of range)
+  std::array<std::int16_t, 3> accel_raw{};  ///< the FIFO's counts, sensor axes (2048 LSB/g)
+  std::array<std::int16_t, 3> gyro_raw{};   ///< the FIFO's counts, sensor axes (16.4 LSB/(deg/s))
 };
+
+/// A sample from the FIFO's raw counts, scaled as the driver configures the sensor (+-16 g,
+/// +-2000 deg/s), clipping flagged, temperature 0: what the driver delivers, and what
+/// qrecover-replay rebuilds from a recording's raw samples, bit for bit.
+Icm42688Sample icm42688SampleFromRaw(std::int64_t time_ns, const std::array<std::int16_t, 3>& accel,
+                                     const std::array<std::int16_t, 3>& gyro) noexcept;
 
 struct Icm42688DriverConfig {
   /// Output data rate of gyro and accel [Hz]: 1000, 2000, 4000 or 8000 (others: 1000).
