@@ -3,8 +3,12 @@
 add_subdirectory(core)
 add_subdirectory(command)
 
+# The cycle CSV (qrecoverd --record, qrecover-recorder, qrecover-replay): format and reader.
+add_library(qrecover_cycle_csv STATIC shell/CycleCsvRecorder.cpp)
+qrecover_target_defaults(qrecover_cycle_csv)
+target_link_libraries(qrecover_cycle_csv PUBLIC qrecover_loop_core)
+
 add_library(qrecover_shell STATIC
-  shell/CycleCsvRecorder.cpp
   shell/DaemonOptions.cpp
   shell/Daemon.cpp
   shell/FlightStateFile.cpp
@@ -14,7 +18,7 @@ add_library(qrecover_shell STATIC
   shell/TelemetryThread.cpp)
 qrecover_target_defaults(qrecover_shell)
 target_link_libraries(qrecover_shell PUBLIC
-  qrecover_loop_core qrecover_command qrecover_esc_link_config qrecover_can qrecover_config
+  qrecover_cycle_csv qrecover_loop_core qrecover_command qrecover_esc_link_config qrecover_can qrecover_config
   qrecover_telemetry PkgConfig::SYSTEMD Threads::Threads)
 
 add_executable(qrecoverd qrecoverd_main.cpp)

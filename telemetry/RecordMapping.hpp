@@ -19,6 +19,12 @@ inline constexpr std::uint32_t kStateBatchMax = 50;
 
 void toCycleMsg(const daemon::CycleRecord& record, CycleMsg& out) noexcept;
 
+/// The inverse of toCycleMsg (a subscriber's view: qrecover-recorder): every field round-trips.
+[[nodiscard]] daemon::CycleRecord toCycleRecord(const CycleMsg& msg) noexcept;
+
+/// The inverse of toEventMsg, without the seq and the names.
+[[nodiscard]] daemon::EventRecord toEventRecord(const EventMsg& msg) noexcept;
+
 /// `seq` numbers the events of one daemon run from 0.
 void toEventMsg(const daemon::EventRecord& record, std::uint64_t seq, EventMsg& out) noexcept;
 
