@@ -1,0 +1,82 @@
+// qrecover-replay [--config FILE] RECORDING...: a recording's raw IMU samples, ESC feedback,
+// setpoints and commands through the daemon's loop core (estimator, detector, modes,
+// controller), each cycle compared with what was flown. Exit 0: no difference; 1: differences;
+// 2: not replayable (unreadable, a gap, a cycle with more inputs than a record keeps) or usage.
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config/Config.hpp"
+#include "config/ConfigReport.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
+#include "tools/replay/Recording.hpp"
+#include "tools/replay/Replay.hpp"
+
+namespace {
+
+int usage() {
+  std::fputs(
+      "usage: qrecover-replay [--config FILE] RECORDING.csv...\n"
+      "  RECORDING  cycle CSV files of one daemon run, in order (qrecoverd --record, or\n"
+      "             qrecover-recorder's flight files); '#' lines are the recorder's header\n"
+      "  --config FILE  the qrecoverd.toml the daemon ran with (default: the embedded defaults)\n"
+      "exit status: 0 no difference, 1 differences, 2 not replayable or usage\n",
+      stderr);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  qrecover::config::Config config = qrecover::config::defaults();
+  std::string config_path;
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--config" && i + 1 < argc) {
+      config_path = argv[++i];
+      const auto loaded =
+          qrecover::config::loadFileOrReport(config_path, stderr, "qrecover-replay");
+      if (!loaded) {
+        return 2;
+      }
+      config = *loaded;
+    } else if (arg == "--help" || arg == "-h" || (!arg.empty() && arg.front() == '-')) {
+      return usage();
+    } else {
+      files.push_back(arg);
+    }
+  }
+  if (files.empty()) {
+    return usage();
+  }
+  qrecover::replay::Recording recording;
+  for (const std::string& file : files) {
+    std::string error;
+    if (!qrecover::replay::readRecordingFile(file, recording, error)) {
+      std::fprintf(stderr, "qrecover-replay: %s\n", error.c_str());
+      return 2;
+    }
+  }
+  std::unique_ptr<qrecover::control::GuardTable> guard;
+  if (config.recovery.enabled) {
+    qrecover::daemon::RecoveryGuardLoad load =
+        qrecover::daemon::loadRecoveryGuard(config, config_path);
+    if (!load.table) {
+      std::fprintf(stderr, "qrecover-replay: %s\n", load.error.c_str());
+      return 2;
+    }
+    guard = std::move(load.table);
+  }
+  for (const std::string& line : recording.header) {
+    std::printf("#%s\n", line.c_str());
+  }
+  const qrecover::replay::ReplayResult result =
+      qrecover::replay::replay(config, guard.get(), recording.cycles);
+  std::fputs(qrecover::replay::describe(result).c_str(), stdout);
+  if (!result.stopped.empty()) {
+    return 2;
+  }
+  return result.identical() ? 0 : 1;
+}
