@@ -8,11 +8,17 @@ std::string cycloneConfigFor(const std::string& interface) {
   if (interface.empty()) {
     return {};
   }
-  // Loopback has no multicast: say so rather than have Cyclone warn at every start.
-  const char* multicast = interface == "lo" ? "<AllowMulticast>false</AllowMulticast>" : "";
+  // Loopback has no multicast: say so rather than have Cyclone warn at every start. Discovery
+  // then goes by unicast to the well-known ports of participant indices 0..9 on 127.0.0.1, so
+  // each participant must take one of them (ParticipantIndex auto): with Cyclone's default
+  // (none, a random port) two processes on this host never find each other.
+  const bool loopback = interface == "lo";
+  const char* multicast = loopback ? "<AllowMulticast>false</AllowMulticast>" : "";
+  const char* discovery =
+      loopback ? "<Discovery><ParticipantIndex>auto</ParticipantIndex></Discovery>" : "";
   std::string config =
       "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"" + interface +
-      "\"/></Interfaces>" + multicast + "</General></Domain></CycloneDDS>";
+      "\"/></Interfaces>" + multicast + "</General>" + discovery + "</Domain></CycloneDDS>";
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && uri[0] != '\0') {
     config.append(",").append(uri);
   }
