@@ -5,6 +5,8 @@ include(GNUInstallDirs)
 
 install(TARGETS qrecoverd qrecoverctl qrecover-esc qrecover-emu
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The onboard recorder and the replay of its recordings.
+install(TARGETS qrecover-recorder qrecover-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # /etc/qrecover, whatever the prefix (qrecoverd's default --config is /etc/qrecover/qrecoverd.toml):
 # the shipped configuration and the guard table computed for it (reachability.guard_table is
@@ -13,6 +15,7 @@ install(FILES ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml ${CMAKE_SOURCE_DIR}/conf
         DESTINATION /etc/qrecover)
 
 install(FILES qrecoverd.service qrecover-emu.service DESTINATION lib/systemd/system)
+install(FILES qrecover-recorder.service DESTINATION lib/systemd/system)
 install(FILES sysusers.d/qrecover.conf DESTINATION lib/sysusers.d)
 install(FILES udev/60-qrecover-spidev.rules DESTINATION lib/udev/rules.d)
 install(FILES network/80-qrecover-can.network DESTINATION lib/systemd/network)
