@@ -6,12 +6,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/CycleCsvRecorder.hpp"
+#include "tests/support/Subprocess.hpp"
 #include "tools/plant/Scenario.hpp"
 #include "tools/replay/Recording.hpp"
 #include "tools/replay/Replay.hpp"
@@ -22,6 +24,7 @@ namespace qrecover::replay {
 namespace {
 
 using daemon::CycleRecord;
+using namespace std::chrono_literals;
 
 struct Flight {
   config::Config config;
@@ -169,6 +172,62 @@ TEST(Replay, AGapStopsTheReplayAndSaysWhere) {
   EXPECT_FALSE(result.identical());
   EXPECT_NE(result.stopped.find("gap after cycle 199"), std::string::npos) << result.stopped;
   EXPECT_EQ(result.cycles_replayed, 200U);
+}
+
+// The program as a user runs it, on the recording file and the config the flight ran with.
+TEST(Replay, TheProgramExitsZeroOnTheRecordingAndOneOnAnAlteredOne) {
+  const Flight& f = wallHit();
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("replay_cli_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto config = dir / "qrecoverd.toml";
+  {
+    std::ofstream out(config);
+    char line[256];
+    const auto& o = f.config.imu.accel_offset_m_s2;
+    const auto& k = f.config.imu.accel_scale;
+    std::snprintf(line, sizeof line,
+                  "[imu]\naccel_offset_m_s2 = [%.17g, %.17g, %.17g]\n"
+                  "accel_scale = [%.17g, %.17g, %.17g]\n",
+                  o[0], o[1], o[2], k[0], k[1], k[2]);
+    out << line;
+  }
+  const auto write = [&](const std::filesystem::path& file,
+                         const std::vector<CycleRecord>& cycles) {
+    std::ofstream out(file);
+    out << daemon::kCycleCsvHeader << "\n";
+    for (const CycleRecord& r : cycles) {
+      out << daemon::cycleCsvLine(r) << "\n";
+    }
+  };
+  write(dir / "flown.csv", f.cycles);
+  std::vector<CycleRecord> altered = f.cycles;
+  std::size_t k = 2000;
+  while (altered[k].imu_samples == 0) {
+    ++k;
+  }
+  altered[k].imu_raw[0].accel[0] = static_cast<std::int16_t>(altered[k].imu_raw[0].accel[0] + 900);
+  write(dir / "altered.csv", altered);
+
+  const auto same = qrecover::testing::runProgram(
+      {QRECOVER_REPLAY_PATH, "--config", config.string(), (dir / "flown.csv").string()}, 60'000ms);
+  EXPECT_EQ(same.status, 0) << same.output;
+  EXPECT_NE(same.output.find("replayed 2500 cycles: 0 differ"), std::string::npos) << same.output;
+  EXPECT_NE(same.output.find("no difference"), std::string::npos) << same.output;
+
+  const auto differs = qrecover::testing::runProgram(
+      {QRECOVER_REPLAY_PATH, "--config", config.string(), (dir / "altered.csv").string()},
+      60'000ms);
+  EXPECT_EQ(differs.status, 1) << differs.output;
+  EXPECT_NE(differs.output.find("first difference: cycle " + std::to_string(altered[k].cycle)),
+            std::string::npos)
+      << differs.output;
+
+  const auto missing =
+      qrecover::testing::runProgram({QRECOVER_REPLAY_PATH, (dir / "none.csv").string()}, 60'000ms);
+  EXPECT_EQ(missing.status, 2) << missing.output;
+  EXPECT_NE(missing.output.find("none.csv: cannot open"), std::string::npos) << missing.output;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
