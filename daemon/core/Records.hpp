@@ -97,7 +97,7 @@ struct EscFeedback {
 
 /// Samples and commands a CycleRecord carries per cycle; more than these are counted
 /// (imu_samples, commands_taken) but not kept, and such a cycle cannot be replayed exactly.
-inline constexpr std::size_t kRecordedImuSamples = 8;  // 8 kHz ODR at a 1 kHz loop
+inline constexpr std::size_t kRecordedImuSamples = 16;  // 8 kHz ODR, or a 14 ms stall at 1 kHz
 inline constexpr std::size_t kRecordedCommands = 4;
 
 struct CycleRecord {
@@ -148,7 +148,7 @@ struct CycleRecord {
   // The loop's inputs, for qrecover-replay: the raw IMU samples, the commands and what the ESCs
   // reported (everything else the core reads is above: the shell's counters).
   bool imu_driver_running = false;  ///< the driver was reading the FIFO (not resetting)
-  std::array<RawImuSample, kRecordedImuSamples> imu_raw{};  ///< the first min(imu_samples, 8)
+  std::array<RawImuSample, kRecordedImuSamples> imu_raw{};  ///< the first min(imu_samples, 16)
   std::uint8_t commands_taken = 0;  ///< from the command ring this cycle (up to 16)
   std::array<Command, kRecordedCommands> commands{};  ///< the first min(commands_taken, 4)
   std::array<EscFeedback, 4> esc{};                   ///< per motor
@@ -200,7 +200,7 @@ struct Record {
 };
 static_assert(std::is_trivially_copyable_v<CycleRecord>);
 // The ring's slot is the larger of the two: the loop's memory is ring_capacity times this.
-static_assert(sizeof(CycleRecord) <= 640);
+static_assert(sizeof(CycleRecord) <= 768);
 static_assert(std::is_trivially_copyable_v<EventRecord>);
 static_assert(std::is_trivially_copyable_v<Record>);
 
