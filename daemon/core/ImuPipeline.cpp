@@ -62,6 +62,7 @@ ImuPipeline::ImuPipeline(spi::SpiBus& bus, const ImuPipelineConfig& config) noex
 void ImuPipeline::update(std::int64_t now_ns, OutputSink& sink) noexcept {
   collision_detected_ = false;
   const std::size_t count = driver_.poll(now_ns, samples_);
+  markStage(observer_, LoopStage::kImuDriver);
   for (std::size_t i = 0; i < count; ++i) {
     take(samples_[i]);
   }
@@ -80,6 +81,7 @@ void ImuPipeline::update(std::int64_t now_ns, OutputSink& sink) noexcept {
   const FaultCounts counts = faultCounts();
   reportFaults(counts, now_ns, sink);
   refreshView(counts, count);
+  markStage(observer_, LoopStage::kImuDriver);
 }
 
 void ImuPipeline::take(const spi::Icm42688Sample& raw) noexcept {
@@ -89,14 +91,17 @@ void ImuPipeline::take(const spi::Icm42688Sample& raw) noexcept {
   if (calibrated_) {
     const estimation::AttitudeEstimate& estimate =
         estimator_.update(sample, accelerometer_untrusted_ || detector_.active());
+    markStage(observer_, LoopStage::kEstimator);
     collision_detected_ =
         detector_.update(sample, estimate, expected_thrust_n_).detected || collision_detected_;
+    markStage(observer_, LoopStage::kDetector);
     return;
   }
   if (seeded_) {
     estimator_.reset(seed_attitude_, seed_bias_rad_s_);
     estimator_.update(sample, true);  // in flight: the accelerometer reads more than gravity
     calibrated_ = true;
+    markStage(observer_, LoopStage::kEstimator);
     return;
   }
   calibrator_.addSample(sample);
@@ -105,6 +110,7 @@ void ImuPipeline::take(const spi::Icm42688Sample& raw) noexcept {
     estimator_.update(sample, false);  // sets the estimator's time reference
     calibrated_ = true;
   }
+  markStage(observer_, LoopStage::kEstimator);  // the bias window counts as the estimator's
 }
 
 void ImuPipeline::setStatus(ImuStatus status, std::int64_t now_ns, OutputSink& sink) noexcept {

@@ -26,6 +26,7 @@
 #include <cstdint>
 
 #include "daemon/core/ImuSource.hpp"
+#include "daemon/core/StageObserver.hpp"
 #include "estimation/AttitudeEstimator.hpp"
 #include "estimation/CollisionDetector.hpp"
 #include "estimation/GyroBiasCalibrator.hpp"
@@ -72,6 +73,10 @@ class ImuPipeline final : public ImuSource {
     seeded_ = true;
   }
 
+  /// Told the end of the driver, estimator and detector stages (StageObserver.hpp); null (the
+  /// default): nobody. The observer must outlive the pipeline or be reset first.
+  void setStageObserver(StageObserver* observer) noexcept { observer_ = observer; }
+
   [[nodiscard]] const spi::Icm42688Driver& driver() const noexcept { return driver_; }
   [[nodiscard]] const estimation::AttitudeEstimator& estimator() const noexcept {
     return estimator_;
@@ -97,6 +102,7 @@ class ImuPipeline final : public ImuSource {
   estimation::GyroBiasCalibrator calibrator_;
   estimation::AttitudeEstimator estimator_;
   estimation::CollisionDetector detector_;
+  StageObserver* observer_ = nullptr;
   double expected_thrust_n_ = 0.0;
   bool accelerometer_untrusted_ = false;
   bool collision_detected_ = false;  // an onset among this cycle's samples

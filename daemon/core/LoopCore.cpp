@@ -117,18 +117,26 @@ void LoopCore::step() noexcept {
   const std::int64_t now_ns = clock_.nowNs();
   cycle_start_ns_ = now_ns;
   reportShell(now_ns);
-  readImu(now_ns);
+  markStage(observer_, LoopStage::kShellReport);
+  readImu(now_ns);  // marks the driver, estimator and detector stages itself (ImuPipeline)
   drainCommands();
+  markStage(observer_, LoopStage::kCommands);
   esc_.poll(now_ns);
+  markStage(observer_, LoopStage::kEscReceive);
   observeEscs(now_ns);
   battery_voltage_v_ = readBatteryVoltageV();  // once a cycle: control, thrust model, record
   runVehicle(now_ns);
   runResume(now_ns);
+  markStage(observer_, LoopStage::kVehicle);
   runFlightModes(now_ns);
+  markStage(observer_, LoopStage::kModes);
   computeMotorCommands(now_ns);
+  markStage(observer_, LoopStage::kController);
   sendRawCommand();
   sendBroadcasts(now_ns);
+  markStage(observer_, LoopStage::kCanSend);
   publishCycle(now_ns);
+  markStage(observer_, LoopStage::kRecord);
   ++cycle_;
 }
 

@@ -48,6 +48,7 @@
 #include "daemon/core/Ports.hpp"
 #include "daemon/core/Records.hpp"
 #include "daemon/core/SetpointStream.hpp"
+#include "daemon/core/StageObserver.hpp"
 #include "daemon/core/VehicleStateMachine.hpp"
 #include "daemon/rt/SpscRing.hpp"
 
@@ -128,6 +129,10 @@ class LoopCore {
     missed_periods_ = missed_periods;
   }
 
+  /// Told the end of every stage of step() (StageObserver.hpp); null (the default): nobody. The
+  /// observer must outlive the core or be reset first. The IMU source has its own (ImuPipeline).
+  void setStageObserver(StageObserver* observer) noexcept { observer_ = observer; }
+
   [[nodiscard]] VehicleState state() const noexcept { return vehicle_.state(); }
   [[nodiscard]] const Setpoint& setpoint() const noexcept { return setpoint_stream_.current(); }
   [[nodiscard]] const std::array<std::int16_t, can::kMotorCount>& lastCommand() const noexcept {
@@ -170,6 +175,7 @@ class LoopCore {
   can::EscLink& esc_;
   rt::SpscRing<Command>& commands_;
   OutputSink& sink_;
+  StageObserver* observer_ = nullptr;
 
   VehicleStateMachine vehicle_;
   EscMonitor esc_monitor_;

@@ -2,6 +2,7 @@
 # bus and fake ESC nodes.
 qrecover_add_gtest(loop_core_test
   SOURCES LoopCoreTest.cpp LoopImuTest.cpp LoopPartsTest.cpp LoopResumeTest.cpp
+          LoopStageObserverTest.cpp
           VehicleStateMachineTest.cpp
   LIBS qrecover_loop_core qrecover_esc_link_config qrecover_can_memory qrecover_emu_imu
        qrecover_alloc_counter
