@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 qrecover_add_gtest(bench_results_test
   SOURCES
+    ExternalBenchOutputTest.cpp
     GitRevisionTest.cpp
     MachineInfoTest.cpp
     ResultsCliTest.cpp
@@ -14,7 +15,8 @@ qrecover_add_gtest(bench_results_test
   LABELS unit)
 # The CLI test runs the real binary.
 target_compile_definitions(bench_results_test PRIVATE
-  QRECOVER_RESULTS_CLI="$<TARGET_FILE:qrecover-results>")
+  QRECOVER_RESULTS_CLI="$<TARGET_FILE:qrecover-results>"
+  QRECOVER_BENCH_SAMPLES="${CMAKE_CURRENT_SOURCE_DIR}/samples")
 add_dependencies(bench_results_test qrecover-results)
 
 # qrecover-loop-bench (tools/bench_results/LoopBench.*): a one-second run of the real binary.

@@ -79,18 +79,52 @@ TEST(LoopBench, OneSecondArmedRunPrintsEveryRow) {
   EXPECT_NE(run.output.find("loop bench, phase test: 1000 cycles"), std::string::npos)
       << run.output;
   EXPECT_NE(run.output.find("armed throughout: yes"), std::string::npos) << run.output;
-  for (const char* name : {"wake-up lateness", "cycle time", "  imu", "  can_send", "  can_receive",
-                           "  ring_push", "  core_logic", "emulator (not in cycle)"}) {
+  for (const char* name :
+       {"wake-up lateness", "cycle time", "  shell_report", "  driver", "  estimator", "  detector",
+        "  commands", "  esc_receive", "  vehicle", "  modes", "  controller", "  can_send",
+        "  ring_push", "  I/O spi_io", "  I/O can_receive_io", "  I/O can_send_io",
+        "emulator (not in cycle)"}) {
     const std::vector<double> p = row(run.output, name);
     ASSERT_EQ(p.size(), 5U) << name << "\n" << run.output;
     for (std::size_t i = 1; i < p.size(); ++i) {
       EXPECT_LE(p[i - 1], p[i]) << name;
     }
   }
-  // The core did work every cycle: the IMU stage read samples, a RawCommand went out.
+  // The core did work every cycle: the IMU read samples over SPI, the controller flew the
+  // setpoint stream, a RawCommand went out on the bus.
   EXPECT_GT(row(run.output, "cycle time")[0], 0.0);
-  EXPECT_GT(row(run.output, "  imu")[0], 0.0);
-  EXPECT_GT(row(run.output, "  can_send")[0], 0.0);
+  for (const char* name :
+       {"  driver", "  controller", "  can_send", "  I/O spi_io", "  I/O can_send_io"}) {
+    EXPECT_GT(row(run.output, name)[0], 0.0) << name;
+  }
+  // Nothing failed the vehicle: no stale ESC, no ESC ran into its own command timeout.
+  EXPECT_NE(run.output.find("ESC stale events 0, ESC timeouts 0,"), std::string::npos)
+      << run.output;
+  EXPECT_NE(run.output.find("telemetry: DDS off"), std::string::npos) << run.output;
+}
+
+TEST(LoopBench, WithDdsTheTelemetryThreadPublishesEveryBatch) {
+  // No reader on this domain: every State_ is counted as unread (the publisher's accounting),
+  // one per dds.state_batch (10) cycles of the whole run, warm-up included.
+  const BenchRun run = runBench(
+      "--duration 1 --no-record --allow-non-realtime --cpu -1 "
+      "--telemetry-cpu -1 --phase test --dds --dds-domain 199");
+  ASSERT_EQ(run.status, 0) << run.output;
+  const auto at = run.output.find("telemetry: DDS on (domain 199");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  unsigned long long written = 0;
+  unsigned long long unread = 0;
+  unsigned long long events = 0;
+  unsigned long long failures = 0;
+  ASSERT_EQ(std::sscanf(run.output.c_str() + run.output.find("): ", at),
+                        "): %llu state samples written, %llu unread (no reader), %llu events, "
+                        "%llu write failures",
+                        &written, &unread, &events, &failures),
+            4)
+      << run.output;
+  EXPECT_GE(written + unread, 100U);  // at least the measured second's 1000 cycles
+  EXPECT_GE(events, 1U);              // at least the arming's state change
+  EXPECT_EQ(failures, 0U);
 }
 
 TEST(LoopBench, RefusesAnUnknownArgument) {

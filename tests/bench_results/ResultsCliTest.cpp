@@ -89,6 +89,70 @@ TEST(ResultsCli, UsageErrorsExitWith2AndWriteNothing) {
   EXPECT_TRUE(dir.entries().empty());
 }
 
+/// The result (benchmark, figure) of a results file, or null.
+nlohmann::json findResult(const nlohmann::json& json, const std::string& benchmark,
+                          const std::string& figure) {
+  for (const auto& r : json.at("results")) {
+    if (r.at("benchmark") == benchmark && r.at("figure") == figure) {
+      return r;
+    }
+  }
+  return nullptr;
+}
+
+TEST(ResultsCli, ImportsGoogleBenchmarkJsonAsOneFigurePerBenchmark) {
+  TempDir dir;
+  const std::string file = (dir / "results.json").string();
+  const CliRun run = cli("import-gbench --file '" + file + "' --json '" + QRECOVER_BENCH_SAMPLES +
+                         "/gbench.json'");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const auto json = nlohmann::json::parse(readText(file));
+  ASSERT_EQ(json.at("results").size(), 6U);  // three benchmarks, wall and CPU time each
+  const auto estimator = findResult(json, "gbench_pure_steps", "estimatorStep_ns");
+  ASSERT_FALSE(estimator.is_null()) << json.dump(2);
+  EXPECT_EQ(estimator.at("unit"), "ns");
+  EXPECT_DOUBLE_EQ(estimator.at("value").get<double>(), 36.7);
+  const auto cpu = findResult(json, "gbench_pure_steps", "detectorStep_cpu_ns");
+  ASSERT_FALSE(cpu.is_null());
+  EXPECT_DOUBLE_EQ(cpu.at("value").get<double>(), 53.2);
+  // Every result carries its context, as every other figure of the file.
+  for (const char* key : {"machine", "date", "git_revision"}) {
+    EXPECT_TRUE(estimator.contains(key)) << key << "\n" << estimator.dump(2);
+  }
+}
+
+TEST(ResultsCli, ImportsDdsperfPingUnderItsPrefix) {
+  TempDir dir;
+  const std::string file = (dir / "results.json").string();
+  const CliRun run = cli("import-ddsperf --file '" + file + "' --output '" +
+                         QRECOVER_BENCH_SAMPLES + "/ddsperf_ping.txt'");
+  ASSERT_EQ(run.exitCode, 0) << run.output;
+  const auto json = nlohmann::json::parse(readText(file));
+  const auto median = findResult(json, "dds_latency", "ddsperf_ping_median_us");
+  ASSERT_FALSE(median.is_null()) << json.dump(2);
+  EXPECT_DOUBLE_EQ(median.at("value").get<double>(), 18.0);
+  EXPECT_EQ(median.at("unit"), "us");
+  const auto trips = findResult(json, "dds_latency", "ddsperf_ping_roundtrips");
+  ASSERT_FALSE(trips.is_null());
+  EXPECT_DOUBLE_EQ(trips.at("value").get<double>(), 20136.0 + 20970.0 + 35588.0);
+}
+
+TEST(ResultsCli, AnImportOfBadOutputFailsNamingItAndWritesNothing) {
+  TempDir dir;
+  const auto bad = dir / "ping.txt";
+  writeText(bad, "[1] participant vm:1: new (self)\n");
+  const std::string file = (dir / "results.json").string();
+  const CliRun run = cli("import-ddsperf --file '" + file + "' --output '" + bad.string() + "'");
+  EXPECT_EQ(run.exitCode, 1) << run.output;
+  EXPECT_NE(run.output.find(bad.string() + ": no ddsperf latency line"), std::string::npos)
+      << run.output;
+  const CliRun missing =
+      cli("import-gbench --file '" + file + "' --json '" + (dir / "none.json").string() + "'");
+  EXPECT_EQ(missing.exitCode, 1) << missing.output;
+  EXPECT_NE(missing.output.find("cannot read"), std::string::npos) << missing.output;
+  EXPECT_EQ(dir.entries().size(), 1U);  // only ping.txt: no results file was written
+}
+
 TEST(ResultsCli, MalformedFileFailsNamingItAndIsKept) {
   TempDir dir;
   const auto path = dir / "results.json";

@@ -6,6 +6,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(qrecover_bench_results STATIC
   BuildPaths.cpp
+  ExternalBenchOutput.cpp
   GitRevision.cpp
   MachineInfo.cpp
   OtherWorkMeter.cpp
@@ -41,8 +42,26 @@ target_link_libraries(qrecover-control-bench PRIVATE
 # times (tools/qrecover-bench sets it beside cyclictest).
 add_library(qrecover_loop_bench STATIC LoopBench.cpp)
 qrecover_target_defaults(qrecover_loop_bench)
-target_link_libraries(qrecover_loop_bench PUBLIC qrecover_shell qrecover_sim Threads::Threads)
+target_link_libraries(qrecover_loop_bench PUBLIC qrecover_shell qrecover_telemetry qrecover_sim Threads::Threads)
 
 add_executable(qrecover-loop-bench loop_latency_bench.cpp)
 qrecover_target_defaults(qrecover-loop-bench)
 target_link_libraries(qrecover-loop-bench PRIVATE qrecover_loop_bench qrecover_bench_results)
+
+# A plain Cyclone DDS subscriber of rt/qrecover/state in its own process: the delivery latency
+# beside qrecover-loop-bench --dds (tools/qrecover-bench).
+add_executable(qrecover-dds-latency dds_latency_main.cpp)
+qrecover_target_defaults(qrecover-dds-latency)
+target_link_libraries(qrecover-dds-latency PRIVATE qrecover_loop_bench qrecover_telemetry)
+
+# The pure steps under Google Benchmark (Debian libbenchmark-dev), built whenever it is installed
+# (tools/test installs it, so the benchmarks build there and do not rot).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(qrecover-gbench gbench/pure_steps_gbench.cpp)
+  qrecover_target_defaults(qrecover-gbench)
+  target_link_libraries(qrecover-gbench PRIVATE benchmark::benchmark
+    qrecover_control qrecover_estimation qrecover_loop_core qrecover_dronecan qrecover_spi)
+else()
+  message(STATUS "Google Benchmark not found (libbenchmark-dev): qrecover-gbench not built")
+endif()

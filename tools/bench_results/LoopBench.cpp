@@ -9,7 +9,8 @@
 #include <cmath>
 #include <limits>
 #include <memory>
-#include <thread>
+#include <span>
+#include <string>
 
 #include "can/esc/EscLink.hpp"
 #include "can/esc/EscLinkFromConfig.hpp"
@@ -22,6 +23,8 @@
 #include "daemon/shell/RealtimeLoop.hpp"
 #include "daemon/shell/RealtimeSetup.hpp"
 #include "daemon/shell/RingSink.hpp"
+#include "daemon/shell/TelemetryThread.hpp"
+#include "telemetry/DdsPublisher.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/VehicleEmulator.hpp"
 #include "tools/plant/ScenarioPlant.hpp"
@@ -32,50 +35,71 @@ namespace {
 
 using daemon::monotonicNowNs;
 
-/// What the timing decorators add up within one cycle [ns].
-struct StageClock {
-  std::int64_t imu_ns = 0;
-  std::int64_t can_send_ns = 0;
-  std::int64_t can_receive_ns = 0;
-  std::int64_t ring_push_ns = 0;
-  void reset() noexcept { *this = {}; }
-};
+/// The stages as reported: the core's compute stages (daemon::LoopStage order), then its I/O.
+constexpr std::size_t kComputeStages = daemon::kLoopStageCount;
+enum IoSlot : std::size_t { kSpiIo = kComputeStages, kCanReceiveIo, kCanSendIo, kSlots };
+constexpr std::array<const char*, kSlots> kSlotNames = {
+    "shell_report", "driver",  "estimator",      "detector",   "commands",
+    "esc_receive",  "vehicle", "modes",          "controller", "can_send",
+    "ring_push",    "spi_io",  "can_receive_io", "can_send_io"};
 
-/// The IMU stage (driver, estimator, detector), less the records it pushes meanwhile.
-class TimedImu final : public daemon::ImuSource {
+/// The core's stage observer: the time from one stage's end to the next belongs to the next,
+/// less what the I/O decorators measured inside it (reported on its own).
+class StageTimer final : public daemon::StageObserver {
  public:
-  TimedImu(daemon::ImuSource& inner, StageClock& clock) noexcept : inner_(inner), clock_(clock) {}
-  void update(std::int64_t now_ns, daemon::OutputSink& sink) noexcept override {
-    const std::int64_t pushes_before = clock_.ring_push_ns;
-    const std::int64_t start = monotonicNowNs();
-    inner_.update(now_ns, sink);
-    clock_.imu_ns += monotonicNowNs() - start - (clock_.ring_push_ns - pushes_before);
+  void begin(std::int64_t now_ns) noexcept {
+    slots_.fill(0);
+    last_ns_ = now_ns;
+    io_at_last_ns_ = 0;
   }
-  void setFlightContext(double expected_thrust_n, bool accelerometer_untrusted) noexcept override {
-    inner_.setFlightContext(expected_thrust_n, accelerometer_untrusted);
+  void stageEnded(daemon::LoopStage stage) noexcept override {
+    const std::int64_t now = monotonicNowNs();
+    const std::int64_t io = slots_[kSpiIo] + slots_[kCanReceiveIo] + slots_[kCanSendIo];
+    slots_[static_cast<std::size_t>(stage)] += (now - last_ns_) - (io - io_at_last_ns_);
+    last_ns_ = now;
+    io_at_last_ns_ = io;
   }
-  [[nodiscard]] const daemon::ImuView& view() const noexcept override { return inner_.view(); }
+  void addIo(IoSlot slot, std::int64_t ns) noexcept { slots_[slot] += ns; }
+  [[nodiscard]] const std::array<std::int64_t, kSlots>& slots() const noexcept { return slots_; }
 
  private:
-  daemon::ImuSource& inner_;
-  StageClock& clock_;
+  std::array<std::int64_t, kSlots> slots_{};
+  std::int64_t last_ns_ = 0;
+  std::int64_t io_at_last_ns_ = 0;
+};
+
+/// The IMU's SPI bus: every transfer of the driver (here the register model, on the vehicle
+/// spidev's ioctl).
+class TimedSpiBus final : public spi::SpiBus {
+ public:
+  TimedSpiBus(spi::SpiBus& inner, StageTimer& timer) noexcept : inner_(inner), timer_(timer) {}
+  bool transfer(std::span<const std::uint8_t> tx, std::span<std::uint8_t> rx) noexcept override {
+    const std::int64_t start = monotonicNowNs();
+    const bool ok = inner_.transfer(tx, rx);
+    timer_.addIo(kSpiIo, monotonicNowNs() - start);
+    return ok;
+  }
+
+ private:
+  spi::SpiBus& inner_;
+  StageTimer& timer_;
 };
 
 /// The EscLink's transport: every CAN send and receive of the core.
 class TimedTransport final : public can::CanTransport {
  public:
-  TimedTransport(can::CanTransport& inner, StageClock& clock) noexcept
-      : inner_(inner), clock_(clock) {}
+  TimedTransport(can::CanTransport& inner, StageTimer& timer) noexcept
+      : inner_(inner), timer_(timer) {}
   can::SendResult send(const can::CanFrame& frame) noexcept override {
     const std::int64_t start = monotonicNowNs();
     const can::SendResult result = inner_.send(frame);
-    clock_.can_send_ns += monotonicNowNs() - start;
+    timer_.addIo(kCanSendIo, monotonicNowNs() - start);
     return result;
   }
   bool receive(can::CanFrame& frame) noexcept override {
     const std::int64_t start = monotonicNowNs();
     const bool got = inner_.receive(frame);
-    clock_.can_receive_ns += monotonicNowNs() - start;
+    timer_.addIo(kCanReceiveIo, monotonicNowNs() - start);
     return got;
   }
   [[nodiscard]] const can::TransportCounters& counters() const noexcept override {
@@ -84,22 +108,7 @@ class TimedTransport final : public can::CanTransport {
 
  private:
   can::CanTransport& inner_;
-  StageClock& clock_;
-};
-
-/// The records' way into the SPSC ring, as the daemon's RingSink.
-class TimedSink final : public daemon::OutputSink {
- public:
-  TimedSink(daemon::OutputSink& inner, StageClock& clock) noexcept : inner_(inner), clock_(clock) {}
-  void publish(const daemon::Record& record) noexcept override {
-    const std::int64_t start = monotonicNowNs();
-    inner_.publish(record);
-    clock_.ring_push_ns += monotonicNowNs() - start;
-  }
-
- private:
-  daemon::OutputSink& inner_;
-  StageClock& clock_;
+  StageTimer& timer_;
 };
 
 std::array<emu::EmulatedEscConfig, emu::EscBank::kEscCount> escBankOf(const config::Config& cfg) {
@@ -134,10 +143,10 @@ daemon::LoopCoreConfig coreConfigOf(const config::Config& config,
   return core;
 }
 
-/// One measured cycle.
+/// One measured cycle [ns].
 struct Sample {
-  std::int64_t lateness_ns, cycle_ns, imu_ns, can_send_ns, can_receive_ns, ring_push_ns,
-      emulator_ns;
+  std::int64_t lateness_ns, cycle_ns, emulator_ns;
+  std::array<std::int64_t, kSlots> stages;
 };
 
 /// The vehicle and the daemon's loop core over it; the Core RealtimeLoop runs. Its step() brings
@@ -154,20 +163,20 @@ class BenchCore {
         escs_(esc_port_, escBankOf(config)),
         plant_(heldScenario(config), start_ns),
         vehicle_(plant_, {.hold_until_ns = std::numeric_limits<std::int64_t>::max()}, start_ns),
-        timed_port_(loop_port_, stages_),
+        timed_port_(loop_port_, timer_),
         link_(timed_port_, can::escLinkConfigFrom(config)),
-        pipeline_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
-        timed_imu_(pipeline_, stages_),
+        timed_spi_(vehicle_.imuRegisters(), timer_),
+        pipeline_(timed_spi_, daemon::imuPipelineConfigFrom(config)),
         ring_sink_(records_),
-        timed_sink_(ring_sink_, stages_),
         guard_(guardFor(config)),
-        core_(coreConfigOf(config, guard_.get()), clock_, timed_imu_, link_, commands_,
-              timed_sink_),
+        core_(coreConfigOf(config, guard_.get()), clock_, pipeline_, link_, commands_, ring_sink_),
         setpoint_(sim::levelHoverSetpoint(config, 0.0)),
         warmup_limit_(warmup_limit),
         stop_(stop) {
     samples_.resize(cycles);  // touched here: no page fault in the loop
     bus_.setTime(start_ns);
+    pipeline_.setStageObserver(&timer_);
+    core_.setStageObserver(&timer_);
   }
 
   void attach(const daemon::RealtimeLoop<BenchCore>& loop) noexcept { loop_ = &loop; }
@@ -181,21 +190,16 @@ class BenchCore {
     const std::int64_t world_start = monotonicNowNs();
     advanceWorld(world_start);
     operate();
-    stages_.reset();
     const std::int64_t start = monotonicNowNs();
+    timer_.begin(start);
     core_.step();
     const std::int64_t end = monotonicNowNs();
     vehicle_.takeEscOutputs(escs_);
     const std::int64_t world_end = monotonicNowNs();
     ++cycle_;
     if (measured_ < samples_.size() && measuring()) {
-      samples_[measured_++] = Sample{loop_->counters().last_lateness_ns,
-                                     end - start,
-                                     stages_.imu_ns,
-                                     stages_.can_send_ns,
-                                     stages_.can_receive_ns,
-                                     stages_.ring_push_ns,
-                                     (start - world_start) + (world_end - end)};
+      samples_[measured_++] = Sample{loop_->counters().last_lateness_ns, end - start,
+                                     (start - world_start) + (world_end - end), timer_.slots()};
       if (core_.state() != daemon::VehicleState::kArmed) {
         ++unarmed_cycles_;
       }
@@ -214,6 +218,15 @@ class BenchCore {
     return measured_ > 0 && unarmed_cycles_ == 0;
   }
   [[nodiscard]] rt::SpscRing<daemon::Record>& records() noexcept { return records_; }
+  /// The emulated ESCs' command timeouts since the start.
+  [[nodiscard]] std::uint64_t escTimeouts() const noexcept {
+    std::uint64_t sum = 0;
+    for (std::size_t i = 0; i < emu::EscBank::kEscCount; ++i) {
+      sum += escs_.esc(i).counters().timeouts;
+    }
+    return sum;
+  }
+  [[nodiscard]] std::uint64_t escTimeoutsAtStart() const noexcept { return timeouts_at_start_; }
   /// The shell's late wake-ups and missed periods when the measurement began.
   [[nodiscard]] std::uint64_t lateAtStart() const noexcept { return late_at_start_; }
   [[nodiscard]] std::uint64_t missedAtStart() const noexcept { return missed_at_start_; }
@@ -254,6 +267,7 @@ class BenchCore {
       measure_from_ = cycle_;
       missed_at_start_ = loop_->counters().missed_periods;
       late_at_start_ = loop_->counters().late_wakeups;
+      timeouts_at_start_ = escTimeouts();
     }
     return true;
   }
@@ -266,15 +280,14 @@ class BenchCore {
   emu::EscBank escs_;
   plant::ScenarioPlant plant_;
   emu::VehicleEmulator vehicle_;
-  StageClock stages_;
+  StageTimer timer_;
   TimedTransport timed_port_;
   can::EscLink link_;
+  TimedSpiBus timed_spi_;
   daemon::ImuPipeline pipeline_;
-  TimedImu timed_imu_;
   rt::SpscRing<daemon::Command> commands_{64};
   rt::SpscRing<daemon::Record> records_{1 << 14};
   daemon::RingSink ring_sink_;
-  TimedSink timed_sink_;
   std::unique_ptr<control::GuardTable> guard_;
   daemon::LoopCore core_;
   daemon::Command setpoint_;
@@ -289,44 +302,28 @@ class BenchCore {
   std::uint64_t measure_from_ = 0;
   std::uint64_t missed_at_start_ = 0;
   std::uint64_t late_at_start_ = 0;
+  std::uint64_t timeouts_at_start_ = 0;
   bool arm_sent_ = false;
   std::uint64_t unarmed_cycles_ = 0;  // measured cycles that ended not ARMED
 };
 
-/// The daemon's telemetry thread stands in: drains the ring every millisecond, counts the events
-/// that say the loop failed the vehicle.
-struct TelemetryDrain {
-  std::atomic<bool> stop{false};
-  std::atomic<std::uint64_t> esc_stale{0};
-  std::atomic<std::uint64_t> overruns{0};
-
-  void run(rt::SpscRing<daemon::Record>& ring) {
-    daemon::Record record;
-    while (!stop.load(std::memory_order_relaxed)) {
-      while (ring.tryPop(record)) {
-        if (record.kind != daemon::Record::Kind::kEvent) {
-          continue;
-        }
-        if (record.event.kind == daemon::EventKind::kEscStale) {
-          esc_stale.fetch_add(1, std::memory_order_relaxed);
-        } else if (record.event.kind == daemon::EventKind::kOverrun) {
-          overruns.fetch_add(1, std::memory_order_relaxed);
-        }
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+/// A consumer of the daemon's telemetry thread beside the journal's place: counts the events that
+/// say the loop failed the vehicle. Read after the thread stopped.
+class EventCounter final : public daemon::RecordConsumer {
+ public:
+  void consume(const daemon::Record& record) override {
+    if (record.kind != daemon::Record::Kind::kEvent) {
+      return;
+    }
+    if (record.event.kind == daemon::EventKind::kEscStale) {
+      ++esc_stale;
+    } else if (record.event.kind == daemon::EventKind::kOverrun) {
+      ++overruns;
     }
   }
+  std::uint64_t esc_stale = 0;
+  std::uint64_t overruns = 0;
 };
-
-void pinTo(std::thread& thread, int cpu) {
-  if (cpu < 0) {
-    return;
-  }
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  CPU_SET(static_cast<std::size_t>(cpu), &set);
-  (void)pthread_setaffinity_np(thread.native_handle(), sizeof(set), &set);
-}
 
 template <class Field>
 Percentiles percentilesOfField(const std::vector<Sample>& samples, std::size_t count, Field field) {
@@ -376,15 +373,32 @@ LoopBenchReport runLoopBench(const LoopBenchOptions& options) {
     notes += (notes.empty() ? "" : "; ") + latency;
   }
 
+  // DDS before the loop's thread turns real-time: Cyclone's own threads stay SCHED_OTHER.
+  std::unique_ptr<telemetry::DdsPublisher> dds;
+  if (options.dds) {
+    std::string error;
+    dds =
+        telemetry::DdsPublisher::create(telemetry::ddsPublisherOptionsFrom(options.config), error);
+    if (!dds) {
+      report.error = "DDS: " + error;
+      return report;
+    }
+  }
+  report.dds = options.dds;
+
   std::atomic<bool> stop{false};
   auto core = std::make_unique<BenchCore>(options.config, monotonicNowNs(),
                                           std::max<std::size_t>(cycles, 1), warmup_limit, stop);
   daemon::RealtimeLoop<BenchCore> loop(*core, period_ns);
   core->attach(loop);
 
-  TelemetryDrain drain;
-  std::thread telemetry([&] { drain.run(core->records()); });
-  pinTo(telemetry, options.telemetry_cpu);
+  EventCounter events;
+  std::vector<daemon::RecordConsumer*> consumers{&events};
+  if (dds) {
+    consumers.push_back(dds.get());
+  }
+  auto telemetry = std::make_unique<daemon::TelemetryThread>(core->records(), std::move(consumers),
+                                                             options.telemetry_cpu);
 
   const daemon::RealtimeStatus thread = daemon::makeThreadRealtime(rt);
   report.realtime = thread.realtime;
@@ -393,8 +407,7 @@ LoopBenchReport runLoopBench(const LoopBenchOptions& options) {
   }
   report.realtime_note = notes;
   if (!thread.ok) {
-    drain.stop = true;
-    telemetry.join();
+    telemetry->stop();
     report.error = thread.message;
     return report;
   }
@@ -404,16 +417,24 @@ LoopBenchReport runLoopBench(const LoopBenchOptions& options) {
   sched_param normal{};
   (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
 
-  drain.stop = true;
-  telemetry.join();
+  telemetry->stop();
+  if (dds) {
+    dds->finish(200'000'000);
+    const telemetry::DdsPublisherCounters& c = dds->counters();
+    report.dds_figures = {c.state_samples_written, c.state_samples_unread,
+                          c.state_write_failures + c.lite_write_failures + c.event_write_failures +
+                              c.health_write_failures,
+                          c.events_written};
+  }
 
   report.cycles = core->measured();
   report.warmup_cycles = core->warmupCycles();
   report.measured_s = static_cast<double>(report.cycles) / rate_hz;
   report.late_wakeups = loop.counters().late_wakeups - core->lateAtStart();
   report.missed_periods = loop.counters().missed_periods - core->missedAtStart();
-  report.esc_stale_events = drain.esc_stale.load();
-  report.overrun_events = drain.overruns.load();
+  report.esc_stale_events = events.esc_stale;
+  report.overrun_events = events.overruns;
+  report.esc_timeouts = core->escTimeouts() - core->escTimeoutsAtStart();
   report.records_dropped = core->records().overflowCount();
   report.armed_throughout = core->armedThroughout();
   if (report.cycles == 0) {
@@ -424,18 +445,15 @@ LoopBenchReport runLoopBench(const LoopBenchOptions& options) {
   const std::size_t n = report.cycles;
   report.lateness_ns = percentilesOfField(s, n, [](const Sample& x) { return x.lateness_ns; });
   report.cycle_ns = percentilesOfField(s, n, [](const Sample& x) { return x.cycle_ns; });
-  report.stages = {
-      {"imu", percentilesOfField(s, n, [](const Sample& x) { return x.imu_ns; })},
-      {"can_send", percentilesOfField(s, n, [](const Sample& x) { return x.can_send_ns; })},
-      {"can_receive", percentilesOfField(s, n, [](const Sample& x) { return x.can_receive_ns; })},
-      {"ring_push", percentilesOfField(s, n, [](const Sample& x) { return x.ring_push_ns; })},
-      {"core_logic", percentilesOfField(s, n,
-                                        [](const Sample& x) {
-                                          return x.cycle_ns - x.imu_ns - x.can_send_ns -
-                                                 x.can_receive_ns - x.ring_push_ns;
-                                        })},
-      {"emulator", percentilesOfField(s, n, [](const Sample& x) { return x.emulator_ns; })},
-  };
+  report.stages.clear();
+  for (std::size_t slot = 0; slot < kSlots; ++slot) {
+    report.stages.push_back(
+        {kSlotNames[slot], slot < kComputeStages ? StageKind::kCompute : StageKind::kIo,
+         percentilesOfField(s, n, [slot](const Sample& x) { return x.stages[slot]; })});
+  }
+  report.stages.push_back(
+      {"emulator", StageKind::kEmulator,
+       percentilesOfField(s, n, [](const Sample& x) { return x.emulator_ns; })});
   report.ok = report.armed_throughout;
   if (!report.ok) {
     report.error = "the vehicle did not stay armed through the measurement";

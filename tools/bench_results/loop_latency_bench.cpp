@@ -5,7 +5,11 @@
 //
 //   qrecover-loop-bench [--duration S] [--cpu N] [--priority P] [--telemetry-cpu N]
 //                       [--config FILE] [--phase NAME] [--file F] [--no-record]
-//                       [--allow-non-realtime]
+//                       [--allow-non-realtime] [--dds] [--dds-domain N]
+//
+// --dds: the telemetry thread publishes every record over Cyclone DDS (the daemon's DdsPublisher,
+// dds.* of the configuration; --dds-domain overrides dds.domain_id), as qrecoverd does; without
+// it the same thread drains the ring into no DDS (the telemetry-off figure).
 //
 // --phase names the conditions of the run (idle, stress_other_core, stress_same_core: what
 // tools/qrecover-bench arranges around it); the defaults come from the configuration (loop.cpu,
@@ -41,7 +45,7 @@ struct Options {
                "qrecover-loop-bench: %s\n"
                "usage: qrecover-loop-bench [--duration S] [--cpu N] [--priority P] "
                "[--telemetry-cpu N] [--config FILE] [--phase NAME] [--file F] [--no-record] "
-               "[--allow-non-realtime]\n",
+               "[--allow-non-realtime] [--dds] [--dds-domain N]\n",
                error.c_str());
   std::exit(2);
 }
@@ -77,6 +81,10 @@ Options parse(int argc, char** argv) {
       options.record = false;
     } else if (arg == "--allow-non-realtime") {
       options.bench.allow_non_realtime = true;
+    } else if (arg == "--dds") {
+      options.bench.dds = true;
+    } else if (arg == "--dds-domain" && value) {
+      options.bench.config.dds.domain_id = static_cast<int>(number(argv[++i], 0, 232));
     } else if (arg == "--config" && value) {
       ++i;
     } else if (arg == "--duration" && value) {
@@ -120,15 +128,26 @@ void recordAll(const Options& options, const LoopBenchReport& report) {
   five("lateness", report.lateness_ns);
   five("cycle", report.cycle_ns);
   for (const auto& stage : report.stages) {
-    const std::string name = std::string("stage_") + stage.name;
-    results.record(kBenchmark, phase + "_" + name + "_median_us", "us", us(stage.ns.median));
-    results.record(kBenchmark, phase + "_" + name + "_p99_us", "us", us(stage.ns.p99));
+    const std::string name = phase + "_stage_" + stage.name;
+    results.record(kBenchmark, name + "_median_us", "us", us(stage.ns.median));
+    results.record(kBenchmark, name + "_p99_us", "us", us(stage.ns.p99));
+    results.record(kBenchmark, name + "_max_us", "us", us(stage.ns.max));
   }
   results.record(kBenchmark, phase + "_cycles", "cycles", static_cast<double>(report.cycles));
   results.record(kBenchmark, phase + "_missed_periods", "periods",
                  static_cast<double>(report.missed_periods));
   results.record(kBenchmark, phase + "_esc_stale_events", "events",
                  static_cast<double>(report.esc_stale_events));
+  results.record(kBenchmark, phase + "_esc_timeouts", "timeouts",
+                 static_cast<double>(report.esc_timeouts));
+  results.record(kBenchmark, phase + "_records_dropped", "records",
+                 static_cast<double>(report.records_dropped));
+  if (report.dds) {
+    results.record(kBenchmark, phase + "_dds_state_samples", "samples",
+                   static_cast<double>(report.dds_figures.state_samples_written));
+    results.record(kBenchmark, phase + "_dds_write_failures", "writes",
+                   static_cast<double>(report.dds_figures.write_failures));
+  }
   results.save();
   std::printf("recorded in %s (revision %s)\n", results.path().c_str(),
               results.context().gitRevision.c_str());
@@ -160,19 +179,34 @@ int main(int argc, char** argv) {
   printRow("wake-up lateness", report.lateness_ns);
   printRow("cycle time", report.cycle_ns);
   for (const auto& stage : report.stages) {
-    const bool outside = std::string(stage.name) == "emulator";
-    const std::string name = outside ? "emulator (not in cycle)" : "  " + std::string(stage.name);
+    using qrecover::bench::StageKind;
+    const std::string name = stage.kind == StageKind::kEmulator ? "emulator (not in cycle)"
+                             : stage.kind == StageKind::kIo     ? "  I/O " + std::string(stage.name)
+                                                                : "  " + std::string(stage.name);
     printRow(name.c_str(), stage.ns);
   }
   std::printf(
-      "late wake-ups %llu, missed periods %llu, ESC stale events %llu, overrun events %llu, "
-      "records dropped %llu, armed throughout: %s\n",
+      "late wake-ups %llu, missed periods %llu, ESC stale events %llu, ESC timeouts %llu, "
+      "overrun events %llu, records dropped %llu, armed throughout: %s\n",
       static_cast<unsigned long long>(report.late_wakeups),
       static_cast<unsigned long long>(report.missed_periods),
       static_cast<unsigned long long>(report.esc_stale_events),
+      static_cast<unsigned long long>(report.esc_timeouts),
       static_cast<unsigned long long>(report.overrun_events),
       static_cast<unsigned long long>(report.records_dropped),
       report.armed_throughout ? "yes" : "no");
+  if (report.dds) {
+    std::printf(
+        "telemetry: DDS on (domain %d, interface \"%s\"): %llu state samples written, "
+        "%llu unread (no reader), %llu events, %llu write failures\n",
+        options.bench.config.dds.domain_id, options.bench.config.dds.interface.c_str(),
+        static_cast<unsigned long long>(report.dds_figures.state_samples_written),
+        static_cast<unsigned long long>(report.dds_figures.state_samples_unread),
+        static_cast<unsigned long long>(report.dds_figures.events_written),
+        static_cast<unsigned long long>(report.dds_figures.write_failures));
+  } else {
+    std::printf("telemetry: DDS off (the telemetry thread drains the ring)\n");
+  }
   if (!report.ok) {
     std::fprintf(stderr, "qrecover-loop-bench: %s\n", report.error.c_str());
     return EXIT_FAILURE;

@@ -6,10 +6,13 @@ QRECOVER_BUILD_PACKAGES=(
   cmake g++ make pkg-config git clang-format
   libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev libfuse3-dev
   cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev
+  libbenchmark-dev
 )
 # The fuzz targets (tools/fuzz): libFuzzer comes with clang's compiler-rt.
 QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
-# tools/qrecover-bench: cyclictest (the kernel's own wake-up latency) and the load generator.
+# tools/qrecover-bench: cyclictest (the kernel's own wake-up latency) and the load generator;
+# ddsperf (cyclonedds-tools) and Google Benchmark (libbenchmark-dev) come with the build packages,
+# so that tools/test builds qrecover-gbench.
 QRECOVER_BENCH_PACKAGES=(rt-tests stress-ng)
 # The test VM (tools/vm-run) and what runs inside it.
 QRECOVER_VM_PACKAGES=(
