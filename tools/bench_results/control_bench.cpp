@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -29,6 +28,7 @@
 #include "estimation/CollisionDetector.hpp"
 #include "tools/bench_results/BenchSupport.hpp"
 #include "tools/bench_results/BuildPaths.hpp"
+#include "tools/bench_results/MotionInputs.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 
 namespace {
@@ -42,29 +42,10 @@ constexpr const char* kBenchmark = "recovery_control_step";
 constexpr std::size_t kTableSize = 4096;
 constexpr std::int64_t kPeriodNs = 1'000'000;
 
-struct Input {
-  qrecover::estimation::ImuSample sample;
-  Eigen::Quaterniond q;
-  Eigen::Vector3d rate;
-};
+using Input = qrecover::bench::MotionInput;
 
 std::vector<Input> makeTable() {
-  std::mt19937_64 rng(2);
-  std::normal_distribution<double> noise(0.0, 0.05);
-  std::vector<Input> table(kTableSize);
-  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-  for (std::size_t i = 0; i < kTableSize; ++i) {
-    const double t = static_cast<double>(i) * 1e-3;
-    const Eigen::Vector3d rate(8.0 * std::sin(3.0 * t), 4.0 * std::cos(2.0 * t), 0.5);
-    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(rate.norm() * 1e-3, rate.normalized())))
-            .normalized();
-    table[i].q = q;
-    table[i].rate = rate;
-    table[i].sample.accel_m_s2 =
-        Eigen::Vector3d(noise(rng), noise(rng), -qrecover::estimation::kGravity_m_s2);
-    table[i].sample.gyro_rad_s = rate;
-  }
-  return table;
+  return qrecover::bench::makeMotionInputs(kTableSize, 2, qrecover::bench::kTumbleRates);
 }
 
 double detectorNs(const std::vector<Input>& table, std::uint64_t steps) {

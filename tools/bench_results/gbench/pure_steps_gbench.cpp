@@ -26,6 +26,7 @@
 #include "estimation/AttitudeEstimator.hpp"
 #include "estimation/CollisionDetector.hpp"
 #include "spi/icm42688/FifoPacket.hpp"
+#include "tools/bench_results/MotionInputs.hpp"
 
 namespace {
 
@@ -34,31 +35,11 @@ using namespace qrecover;
 constexpr std::size_t kInputs = 4096;  // a power of two: k & (kInputs - 1)
 constexpr std::int64_t kPeriodNs = 1'000'000;
 
-struct Input {
-  estimation::ImuSample sample;
-  Eigen::Quaterniond q;
-  Eigen::Vector3d rate;
-};
+using Input = bench::MotionInput;
 
+/// The tumble after a hit (detector, modes, controller, guard).
 const std::vector<Input>& inputs() {
-  static const std::vector<Input> table = [] {
-    std::mt19937_64 rng(7);
-    std::normal_distribution<double> noise(0.0, 0.05);
-    std::vector<Input> t(kInputs);
-    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-    for (std::size_t i = 0; i < kInputs; ++i) {
-      const double s = static_cast<double>(i) * 1e-3;
-      const Eigen::Vector3d rate(8.0 * std::sin(3.0 * s), 4.0 * std::cos(2.0 * s), 0.5);
-      q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(rate.norm() * 1e-3, rate.normalized())))
-              .normalized();
-      t[i].q = q;
-      t[i].rate = rate;
-      t[i].sample.accel_m_s2 =
-          Eigen::Vector3d(noise(rng), noise(rng), -estimation::kGravity_m_s2 + noise(rng));
-      t[i].sample.gyro_rad_s = rate;
-    }
-    return t;
-  }();
+  static const std::vector<Input> table = bench::makeMotionInputs(kInputs, 7, bench::kTumbleRates);
   return table;
 }
 
@@ -71,8 +52,9 @@ const control::ReachabilityGuard& shippedGuard() {
   return *load.table;
 }
 
+// Steady flight, so that the accelerometer is fused (a tumble gates it off).
 void estimatorStep(benchmark::State& state) {
-  const auto& in = inputs();
+  static const std::vector<Input> in = bench::makeMotionInputs(kInputs, 8, bench::kSteadyRates);
   estimation::AttitudeEstimator estimator;
   std::uint64_t k = 0;
   for (auto _ : state) {
