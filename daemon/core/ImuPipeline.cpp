@@ -46,8 +46,10 @@ ImuPipeline::ImuPipeline(spi::SpiBus& bus, const ImuPipelineConfig& config) noex
 
 void ImuPipeline::update(std::int64_t now_ns, OutputSink& sink) noexcept {
   const std::size_t count = driver_.poll(now_ns, samples_);
+  markStage(observer_, LoopStage::kImuDriver);
   stage_.process(now_ns, std::span<const spi::Icm42688Sample>(samples_.data(), count),
                  reportOf(driver_), sink);
+  markStage(observer_, LoopStage::kImuDriver);  // status, fault events and the view
 }
 
 }  // namespace qrecover::daemon

@@ -27,6 +27,7 @@
 
 #include "daemon/core/ImuSampleStage.hpp"
 #include "daemon/core/ImuSource.hpp"
+#include "daemon/core/StageObserver.hpp"
 #include "spi/SpiBus.hpp"
 #include "spi/icm42688/Icm42688Driver.hpp"
 
@@ -63,6 +64,13 @@ class ImuPipeline final : public ImuSource {
     stage_.seed(attitude, gyro_bias_rad_s);
   }
 
+  /// Told the end of the driver, estimator and detector stages (StageObserver.hpp); null (the
+  /// default): nobody. The observer must outlive the pipeline or be reset first.
+  void setStageObserver(StageObserver* observer) noexcept {
+    observer_ = observer;
+    stage_.setStageObserver(observer);
+  }
+
   [[nodiscard]] const spi::Icm42688Driver& driver() const noexcept { return driver_; }
   [[nodiscard]] const estimation::AttitudeEstimator& estimator() const noexcept {
     return stage_.estimator();
@@ -77,6 +85,7 @@ class ImuPipeline final : public ImuSource {
  private:
   spi::Icm42688Driver driver_;
   ImuSampleStage stage_;
+  StageObserver* observer_ = nullptr;
   std::array<spi::Icm42688Sample, spi::Icm42688Driver::kMaxSamplesPerPoll> samples_{};
 };
 

@@ -77,14 +77,17 @@ void ImuSampleStage::take(const spi::Icm42688Sample& raw) noexcept {
   if (calibrated_) {
     const estimation::AttitudeEstimate& estimate =
         estimator_.update(sample, accelerometer_untrusted_ || detector_.active());
+    markStage(observer_, LoopStage::kEstimator);
     collision_detected_ =
         detector_.update(sample, estimate, expected_thrust_n_).detected || collision_detected_;
+    markStage(observer_, LoopStage::kDetector);
     return;
   }
   if (seeded_) {
     estimator_.reset(seed_attitude_, seed_bias_rad_s_);
     estimator_.update(sample, true);  // in flight: the accelerometer reads more than gravity
     calibrated_ = true;
+    markStage(observer_, LoopStage::kEstimator);
     return;
   }
   calibrator_.addSample(sample);
@@ -93,6 +96,7 @@ void ImuSampleStage::take(const spi::Icm42688Sample& raw) noexcept {
     estimator_.update(sample, false);  // sets the estimator's time reference
     calibrated_ = true;
   }
+  markStage(observer_, LoopStage::kEstimator);  // the bias window counts as the estimator's
 }
 
 void ImuSampleStage::setStatus(ImuStatus status, std::int64_t now_ns, OutputSink& sink) noexcept {

@@ -12,6 +12,7 @@
 #include <span>
 
 #include "daemon/core/ImuSource.hpp"
+#include "daemon/core/StageObserver.hpp"
 #include "estimation/AttitudeEstimator.hpp"
 #include "estimation/CollisionDetector.hpp"
 #include "estimation/GyroBiasCalibrator.hpp"
@@ -67,6 +68,8 @@ class ImuSampleStage {
     seed_bias_rad_s_ = gyro_bias_rad_s;
     seeded_ = true;
   }
+  /// ImuPipeline::setStageObserver: told the end of the estimator and detector stages.
+  void setStageObserver(StageObserver* observer) noexcept { observer_ = observer; }
   [[nodiscard]] const ImuView& view() const noexcept { return view_; }
   [[nodiscard]] const estimation::AttitudeEstimator& estimator() const noexcept {
     return estimator_;
@@ -87,6 +90,7 @@ class ImuSampleStage {
   estimation::GyroBiasCalibrator calibrator_;
   estimation::AttitudeEstimator estimator_;
   estimation::CollisionDetector detector_;
+  StageObserver* observer_ = nullptr;
   double expected_thrust_n_ = 0.0;
   bool accelerometer_untrusted_ = false;
   bool collision_detected_ = false;  // an onset among this cycle's samples
