@@ -77,6 +77,7 @@ CanErrorFrame parseErrorFrame(
 }
 
 void countErrorFrame(const CanErrorFrame& frame, TransportCounters& counters) noexcept {
+  ++counters.error_frames_received;
   for (std::size_t i = 0; i < kClassCount; ++i) {
     if (frame.has(static_cast<CanErrorClass>(i))) {
       ++counters.error_frames[i];

@@ -56,6 +56,7 @@ struct TransportCounters {
   std::uint64_t rx_kernel_drops = 0;        ///< SO_RXQ_OVFL: frames the kernel dropped for us
   std::uint64_t link_losses = 0;            ///< the interface was found down or gone
   std::uint64_t reopens = 0;                ///< the interface went down and was reopened
+  std::uint64_t error_frames_received = 0;  ///< error frames taken in (each once)
   /// Error frames by class: a frame with several class bits counts in each.
   std::array<std::uint64_t, static_cast<std::size_t>(CanErrorClass::kCount)> error_frames{};
   /// kController error frames by the problems their data[1] reports.

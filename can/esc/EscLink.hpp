@@ -106,6 +106,8 @@ class EscLink {
   /// Source node id of that RawCommand; 0 if never.
   std::uint8_t lastForeignRawCommandNode() const noexcept { return last_foreign_raw_command_node_; }
   const EscLinkCounters& counters() const noexcept { return counters_; }
+  /// The transport's own counts: error frames, frames it dropped, the link's losses and reopens.
+  const TransportCounters& transportCounters() const noexcept { return transport_.counters(); }
   const EscLinkConfig& config() const noexcept { return config_; }
 
  private:

@@ -68,6 +68,12 @@ std::string explanation(const EventRecord& reply, std::uint8_t esc_stale_mask) {
       return "not finite, not a unit quaternion or thrust outside [0, 1]";
     case Reason::kResumedInFlight:
       return "resumed in flight after a restart";
+    case Reason::kCanLinkDown:
+      return "the CAN interface is down";
+    case Reason::kCanBusErrors:
+    case Reason::kCanBusOff:
+    case Reason::kCanQueueFull:
+      return std::string("CAN fault ") + toString(reply.reason);
     case Reason::kNone:
       return "no reason given";
   }

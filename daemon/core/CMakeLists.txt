@@ -2,6 +2,7 @@
 # ESC link, output sink). No I/O of its own: the real-time shell, the tests and the Monte Carlo
 # tool each give it their own backends.
 add_library(qrecover_loop_core STATIC
+  CanMonitor.cpp
   EscMonitor.cpp
   ImuPipeline.cpp
   LoopCore.cpp

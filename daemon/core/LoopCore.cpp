@@ -175,6 +175,7 @@ void LoopCore::drainCommands() noexcept {
 
 void LoopCore::observeEscs(std::int64_t now_ns) noexcept {
   (void)esc_monitor_.observe(esc_, now_ns, sink_);
+  can_monitor_.observe(esc_.transportCounters(), now_ns, sink_);
 }
 
 void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
@@ -241,6 +242,14 @@ void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
   entry_actions_ = vehicle_.takeEntryActions();
   if (entry_actions_.zero_all_motors) {
     zero_cycles_owed_.fill(config_.zero_command_cycles);
+  }
+  if (can_monitor_.linkReturned() && vehicle_.motorsEnabled()) {
+    // The interface was down: the ESCs heard nothing and an AM32 that timed out to zero (250 ms)
+    // spins again only after ArmingStatus and a zero command, as after a reboot.
+    entry_actions_.announce_arming = true;
+    for (std::uint8_t& owed : zero_cycles_owed_) {
+      owed = std::max(owed, config_.zero_command_cycles);
+    }
   }
   if (escs.rebooted_mask != 0 && vehicle_.motorsEnabled()) {
     // A rebooted AM32 has forgotten both the ArmingStatus and its zero command: tell it we are

@@ -11,7 +11,8 @@
 //   2. shell report   missed periods the shell counted since the last cycle -> kOverrun
 //   3. IMU            every sample since the last cycle through the estimator (ImuSource)
 //   4. commands       take up to kMaxCommandsPerCycle from the ring
-//   5. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor)
+//   5. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor); the
+//                     transport's link, error frames and drops (CanMonitor)
 //   6. vehicle        setpoint stream timeout, operator commands, ESC and IMU failsafe
 //   6a. resume        a pending kResumeInFlight: ARMED in RECOVERY once the arm guard passes
 //   6b. modes         while ARMED, the recovery automaton on the detector's output (FlightModes)
@@ -40,6 +41,7 @@
 #include "config/Config.hpp"
 #include "control/AttitudeThrustController.hpp"
 #include "control/FlightModes.hpp"
+#include "daemon/core/CanMonitor.hpp"
 #include "daemon/core/Command.hpp"
 #include "daemon/core/EscMonitor.hpp"
 #include "daemon/core/ExpectedThrust.hpp"
@@ -173,6 +175,7 @@ class LoopCore {
 
   VehicleStateMachine vehicle_;
   EscMonitor esc_monitor_;
+  CanMonitor can_monitor_;
   SetpointStream setpoint_stream_;
   PeriodicSchedule arming_schedule_;
   PeriodicSchedule node_status_schedule_;

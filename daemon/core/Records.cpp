@@ -52,6 +52,14 @@ const char* toString(EventKind kind) noexcept {
       return "mode_changed";
     case EventKind::kCollision:
       return "collision";
+    case EventKind::kCanLinkDown:
+      return "can_link_down";
+    case EventKind::kCanLinkUp:
+      return "can_link_up";
+    case EventKind::kCanErrorFrames:
+      return "can_error_frames";
+    case EventKind::kCanTxDropped:
+      return "can_tx_dropped";
   }
   return "?";
 }
@@ -104,6 +112,14 @@ const char* toString(Reason reason) noexcept {
       return "imu_reset";
     case Reason::kResumedInFlight:
       return "resumed_in_flight";
+    case Reason::kCanLinkDown:
+      return "can_link_down";
+    case Reason::kCanBusErrors:
+      return "can_bus_errors";
+    case Reason::kCanBusOff:
+      return "can_bus_off";
+    case Reason::kCanQueueFull:
+      return "can_queue_full";
   }
   return "?";
 }

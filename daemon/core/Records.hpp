@@ -33,7 +33,11 @@ enum class EventKind : std::uint8_t {
   kImuFault,               ///< reason = which fault, value = how many since the last report
   kModeChanged,            ///< mode_from -> mode_to with mode_cause (the recovery automaton)
   kCollision,              ///< the detector fired: peak and delta_v so far, value = event count
-  kEscErrors,  ///< motor's esc.Status error_count rose; value = its count (at most one a second)
+  kEscErrors,    ///< motor's esc.Status error_count rose; value = its count (at most one a second)
+  kCanLinkDown,  ///< the CAN interface went down or away; value = losses so far
+  kCanLinkUp,    ///< ... and the transport reopened it; value = reopens so far
+  kCanErrorFrames,  ///< error frames on the bus; value = how many since the last report (1/s)
+  kCanTxDropped,    ///< frames dropped on a full transmit queue; value = since the last (1/s)
 };
 
 /// Where the IMU path stands (daemon/core/ImuPipeline).
@@ -69,6 +73,10 @@ enum class Reason : std::uint8_t {
   kImuReset,           ///< the driver reset the sensor
   kEscErrors,          ///< an ESC reported new errors within the hold-off (esc.Status error_count)
   kResumedInFlight,    ///< a restarted daemon took over a vehicle its predecessor flew
+  kCanLinkDown,        ///< the CAN interface is down (ENETDOWN) or gone
+  kCanBusErrors,       ///< error frames: bus errors, controller warnings
+  kCanBusOff,          ///< error frames including a bus-off: the controller left the bus
+  kCanQueueFull,       ///< the transmit queue was full (ENOBUFS): a saturated bus
 };
 
 struct CycleRecord {

@@ -19,6 +19,9 @@ int priorityOf(const EventRecord& event) {
     case EventKind::kOverrun:
     case EventKind::kImuFault:
     case EventKind::kCollision:
+    case EventKind::kCanLinkDown:
+    case EventKind::kCanErrorFrames:
+    case EventKind::kCanTxDropped:
       return LOG_WARNING;
     case EventKind::kImuStatusChanged:
       return static_cast<ImuStatus>(event.value) == ImuStatus::kLost ? LOG_WARNING : LOG_INFO;
