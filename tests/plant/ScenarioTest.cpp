@@ -32,7 +32,10 @@ TEST(Scenario, EveryShippedScenarioLoads) {
        {"hover.toml", "tilt_sweep.toml", "wall_0p5.toml", "wall_2p0.toml", "faults/esc_silent.toml",
         "faults/esc_errors.toml", "faults/esc_reboot.toml", "faults/imu_frozen.toml",
         "faults/imu_transfer_errors.toml", "faults/imu_bad_headers.toml",
-        "faults/imu_overflow.toml", "faults/imu_who_am_i.toml"}) {
+        "faults/imu_overflow.toml", "faults/imu_who_am_i.toml", "faults/imu_clipping.toml",
+        "faults/imu_invalid_samples.toml", "faults/can_error_frames.toml",
+        "faults/can_link_down.toml", "faults/can_flood.toml", "faults/loop_stall.toml",
+        "faults/setpoint_stop.toml"}) {
     EXPECT_NO_THROW(loadScenario(scenarioPath(name))) << name;
   }
   const Scenario wall = loadScenario(scenarioPath("wall_2p0.toml"));
@@ -65,7 +68,9 @@ TEST(Scenario, FaultEventsAreReadInTimeOrderAndBadOnesNamed) {
             "bad.toml:2:8: faults.event.kind = \"esc_exploded\" is not allowed: allowed "
             "\"esc_silent\", \"esc_resume\", \"esc_errors\", \"esc_reboot\", \"imu_who_am_i\", "
             "\"imu_frozen\", \"imu_unfrozen\", \"imu_bad_headers\", \"imu_transfer_errors\", "
-            "\"imu_overflow\"");
+            "\"imu_overflow\", \"imu_clipping\", \"imu_invalid_samples\", \"can_error_frames\", "
+            "\"can_link_down\", \"can_link_up\", \"can_flood\", \"setpoint_stop\", "
+            "\"loop_stall\"");
   EXPECT_NE(errorOf("[[faults.event]]\nkind = \"esc_silent\"\nmotor = 5\n").find("motor = 5"),
             std::string::npos);
   EXPECT_NE(errorOf("[faults]\nevent = 3\n").find("array of tables"), std::string::npos);

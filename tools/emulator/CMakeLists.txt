@@ -4,7 +4,8 @@
 # 1 kHz on a SocketCAN interface and serves the IMU as /dev/<name>.
 add_subdirectory(imu)
 
-add_library(qrecover_emulator STATIC EmulatedEsc.cpp EmuOptions.cpp EscBank.cpp TraceWriter.cpp)
+add_library(qrecover_emulator STATIC EmulatedEsc.cpp EmuOptions.cpp EscBank.cpp FaultyCanTransport.cpp
+  TraceWriter.cpp)
 qrecover_target_defaults(qrecover_emulator)
 target_link_libraries(qrecover_emulator PUBLIC qrecover_dronecan)
 
@@ -14,7 +15,7 @@ qrecover_target_defaults(qrecover_vehicle_emulator)
 target_link_libraries(qrecover_vehicle_emulator PUBLIC qrecover_plant qrecover_emu_imu qrecover_dronecan
   qrecover_emulator)
 
-add_executable(qrecover-emu qrecover_emu_main.cpp)
+add_executable(qrecover-emu qrecover_emu_main.cpp EmuCanFaults.cpp)
 qrecover_target_defaults(qrecover-emu)
 target_link_libraries(qrecover-emu PRIVATE
   qrecover_emulator qrecover_vehicle_emulator qrecover_emu_cuse qrecover_can qrecover_config)

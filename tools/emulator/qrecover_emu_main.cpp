@@ -23,6 +23,7 @@
 #include "can/dronecan/ArmingStatus.hpp"
 #include "can/dronecan/RawCommand.hpp"
 #include "config/ConfigReport.hpp"
+#include "tools/emulator/EmuCanFaults.hpp"
 #include "tools/emulator/EmuOptions.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/FaultInjector.hpp"
@@ -308,6 +309,7 @@ int main(int argc, char** argv) {
 
   EscBank bank(*transport, escConfigs(config, options.resume_after_timeout));
   qrecover::emu::FaultInjector faults(scenario.faults, start_ns + hold_ns);
+  qrecover::emu::EmuCanFaults can_faults(interface);
   std::optional<qrecover::emu::TraceWriter> trace;
   if (trace_file) {
     trace.emplace(trace_file.get());
@@ -353,8 +355,11 @@ int main(int argc, char** argv) {
       // The plant up to now under the ESCs' last outputs; the ESCs then report its motors.
       const std::lock_guard lock(vehicle_mutex);
       vehicle.advanceTo(now_ns);
-      if (faults.apply(now_ns, bank, vehicle.imuRegisters()) > 0) {
-        std::printf("qrecover-emu: fault %zu of %zu injected\n", faults.applied(), faults.total());
+      const std::size_t skipped_before = faults.skipped();
+      if (faults.apply(now_ns, bank, vehicle.imuRegisters(), &can_faults) > 0) {
+        std::printf(
+            "qrecover-emu: fault %zu of %zu %s\n", faults.applied(), faults.total(),
+            faults.skipped() > skipped_before ? "not played here (the daemon's side)" : "injected");
         std::fflush(stdout);
       }
       vehicle.reportRotorsTo(bank);
@@ -411,5 +416,14 @@ int main(int argc, char** argv) {
                 static_cast<double>(loop.max_lateness_in_flight_ns) / 1e6);
   }
   printImuSummary(vehicle, cuse.get());
+  const qrecover::emu::EmuCanFaultCounters injected = can_faults.counters();
+  std::printf(
+      "qrecover-emu: can faults: error frames sent %llu (failed %llu), link changes %llu, flood "
+      "frames sent %llu (refused, queue full: %llu)\n",
+      static_cast<unsigned long long>(injected.error_frames_sent),
+      static_cast<unsigned long long>(injected.error_frames_failed),
+      static_cast<unsigned long long>(injected.link_changes),
+      static_cast<unsigned long long>(injected.flood_frames_sent),
+      static_cast<unsigned long long>(injected.flood_frames_refused));
   return 0;
 }

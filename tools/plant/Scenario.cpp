@@ -219,8 +219,11 @@ void readFaults(const toml::table* table, Errors& errors, Scenario& s) {
     } else {
       // In FaultKind's order: the index is the kind.
       static constexpr const char* kKinds[] = {
-          "esc_silent", "esc_resume",   "esc_errors",      "esc_reboot",          "imu_who_am_i",
-          "imu_frozen", "imu_unfrozen", "imu_bad_headers", "imu_transfer_errors", "imu_overflow"};
+          "esc_silent",          "esc_resume",    "esc_errors",   "esc_reboot",
+          "imu_who_am_i",        "imu_frozen",    "imu_unfrozen", "imu_bad_headers",
+          "imu_transfer_errors", "imu_overflow",  "imu_clipping", "imu_invalid_samples",
+          "can_error_frames",    "can_link_down", "can_link_up",  "can_flood",
+          "setpoint_stop",       "loop_stall"};
       for (const toml::node& item : *array) {
         TableReader e(item.as_table(), "faults.event", errors);
         FaultEvent event;

@@ -34,6 +34,14 @@ enum class FaultKind : std::uint8_t {
   kImuBadHeaders,      ///< the next `count` FIFO records have a corrupted header
   kImuTransferErrors,  ///< the next `count` SPI transfers fail (EIO through spidev)
   kImuOverflow,        ///< the FIFO reports an overflow
+  kImuClipping,        ///< the next `count` samples read full scale, alternating sign (a storm)
+  kImuInvalidSamples,  ///< the next `count` samples read -32768 (the sensor's invalid marker)
+  kCanErrorFrames,     ///< `count` error frames (bus errors) on the CAN bus
+  kCanLinkDown,        ///< the CAN interface goes down ...
+  kCanLinkUp,          ///< ... and comes back up
+  kCanFlood,           ///< high-priority frames saturate the bus for `count` ms
+  kSetpointStop,       ///< the operator's setpoint stream stops (in-process only)
+  kLoopStall,          ///< the daemon's loop stalls for `count` ms (in-process only)
 };
 
 struct FaultEvent {
@@ -42,7 +50,8 @@ struct FaultEvent {
   double at_s = 0.0;
   FaultKind kind = FaultKind::kEscSilent;
   int motor = 1;  ///< ESC faults: 1..4
-  int count = 1;  ///< kEscErrors, kImuBadHeaders, kImuTransferErrors
+  int count = 1;  ///< kEscErrors, kImu{BadHeaders,TransferErrors,Clipping,InvalidSamples},
+                  ///< kCanErrorFrames; kCanFlood, kLoopStall: milliseconds
   int value = 0;  ///< kImuWhoAmI
 };
 

@@ -67,25 +67,61 @@ ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario
                {.hold_until_ns = start_ns + static_cast<std::int64_t>(std::llround(hold_s * 1e9))},
                start_ns),
       faults_(scenario.faults, start_ns + static_cast<std::int64_t>(std::llround(hold_s * 1e9))),
-      link_(loop_port_, can::escLinkConfigFrom(config)),
+      loop_transport_(loop_port_),
+      link_(loop_transport_, can::escLinkConfigFrom(config)),
       imu_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
       sink_(std::move(observer)),
       guard_(recoveryGuardFor(config)),
       core_(withGuard(daemon::loopCoreConfigFrom(config), guard_.get()), clock_, imu_, link_,
-            commands_, sink_) {
+            commands_, sink_),
+      scheduler_(period_ns_, period_ns_ / 4) {  // the shell's threshold (RealtimeLoop.hpp)
   bus_.setTime(start_ns);
+  scheduler_.start(start_ns);
 }
 
 void ClosedLoopSim::step() {
   clock_.advance(period_ns_);
   const std::int64_t now_ns = clock_.nowNs();
   bus_.setTime(now_ns);
+  loop_transport_.setTime(now_ns);
   vehicle_.advanceTo(now_ns);
-  faults_.apply(now_ns, escs_, vehicle_.imuRegisters());
+  faults_.apply(now_ns, escs_, vehicle_.imuRegisters(), this);
   vehicle_.reportRotorsTo(escs_);
   escs_.step(now_ns);
-  core_.step();
+  if (now_ns >= scheduler_.deadline()) {  // else a period an overrun cycle covers: no cycle
+    scheduler_.onWake(now_ns);
+    core_.setShellCounters(scheduler_.counters().late_wakeups,
+                           scheduler_.counters().missed_periods);
+    core_.step();
+    scheduler_.onCycleEnd(now_ns + stall_ns_);
+    stall_ns_ = 0;
+  }
   vehicle_.takeEscOutputs(escs_);
+}
+
+bool ClosedLoopSim::canErrorFrames(int count) noexcept {
+  loop_transport_.addErrorFrames(count);
+  return true;
+}
+
+bool ClosedLoopSim::canLink(bool up) noexcept {
+  loop_transport_.setLinkUp(up);
+  return true;
+}
+
+bool ClosedLoopSim::canFlood(std::int64_t until_ns) noexcept {
+  loop_transport_.floodUntil(until_ns);
+  return true;
+}
+
+bool ClosedLoopSim::stopSetpoints() noexcept {
+  setpoints_stopped_ = true;
+  return true;
+}
+
+bool ClosedLoopSim::stallLoop(std::int64_t duration_ns) noexcept {
+  stall_ns_ = duration_ns;
+  return true;
 }
 
 void ClosedLoopSim::steps(std::int64_t count) {

@@ -13,6 +13,11 @@
 //   2. the ESCs take the frames the loop sent at t - T and send their telemetry;
 //   3. the loop core steps at t (reads the IMU's FIFO, the ESC telemetry, commands the ESCs);
 //   4. the ESCs' new outputs are what the motors see from t on.
+// The loop's cycles are scheduled by the shell's own PeriodScheduler: a fault script's loop_stall
+// makes a cycle overrun by its duration, the periods it covers run no cycle and are counted as
+// missed, exactly as qrecoverd's real-time shell does (the plant and the ESCs go on meanwhile).
+// The script's CAN faults act on the loop's side of the bus (emu::FaultyCanTransport), and its
+// setpoint_stop ends the operator's stream: the flight's driver asks setpointsStopped().
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -26,8 +31,10 @@
 #include "daemon/core/Ports.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/rt/SpscRing.hpp"
+#include "daemon/shell/PeriodScheduler.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/FaultInjector.hpp"
+#include "tools/emulator/FaultyCanTransport.hpp"
 #include "tools/emulator/VehicleEmulator.hpp"
 #include "tools/plant/Scenario.hpp"
 #include "tools/plant/ScenarioPlant.hpp"
@@ -37,7 +44,7 @@ namespace qrecover::sim {
 /// Every record the loop core publishes goes here (tests keep them; tools summarise them).
 using RecordObserver = std::function<void(const daemon::Record&)>;
 
-class ClosedLoopSim {
+class ClosedLoopSim final : private emu::FaultHooks {
  public:
   /// The loop at config.loop.rate_hz, the plant from `scenario` with the IMU mounted as the
   /// config says; the clock starts at start_ns.
@@ -64,6 +71,12 @@ class ClosedLoopSim {
   [[nodiscard]] emu::VehicleEmulator& vehicle() noexcept { return vehicle_; }
   [[nodiscard]] emu::EscBank& escs() noexcept { return escs_; }
   [[nodiscard]] const config::Config& config() const noexcept { return config_; }
+  /// The fault script stopped the operator's setpoint stream: send no more setpoints.
+  [[nodiscard]] bool setpointsStopped() const noexcept { return setpoints_stopped_; }
+  /// The shell's accounting of the loop's periods (late wake-ups, missed periods).
+  [[nodiscard]] const daemon::PeriodCounters& periods() const noexcept {
+    return scheduler_.counters();
+  }
 
  private:
   class ObserverSink final : public daemon::OutputSink {
@@ -89,6 +102,13 @@ class ClosedLoopSim {
   /// The config with the scenario's IMU mounting and rate applied to the plant's IMU.
   static plant::Scenario withImuOf(const config::Config& config, plant::Scenario scenario);
 
+  // emu::FaultHooks: the script's faults beyond the vehicle's parts.
+  bool canErrorFrames(int count) noexcept override;
+  bool canLink(bool up) noexcept override;
+  bool canFlood(std::int64_t until_ns) noexcept override;
+  bool stopSetpoints() noexcept override;
+  bool stallLoop(std::int64_t duration_ns) noexcept override;
+
   config::Config config_;
   std::int64_t period_ns_;
   std::int64_t start_ns_;
@@ -100,12 +120,16 @@ class ClosedLoopSim {
   plant::ScenarioPlant plant_;
   emu::VehicleEmulator vehicle_;
   emu::FaultInjector faults_;  ///< the scenario's [[faults.event]] script
+  emu::FaultyCanTransport loop_transport_;
   can::EscLink link_;
   daemon::ImuPipeline imu_;
   rt::SpscRing<daemon::Command> commands_{64};
   ObserverSink sink_;
   std::unique_ptr<control::GuardTable> guard_;
   daemon::LoopCore core_;
+  daemon::PeriodScheduler scheduler_;
+  std::int64_t stall_ns_ = 0;  ///< the coming cycle overruns by this much
+  bool setpoints_stopped_ = false;
 };
 
 }  // namespace qrecover::sim

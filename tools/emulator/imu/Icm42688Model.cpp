@@ -325,6 +325,17 @@ void Icm42688Model::pushSample(const std::array<double, 3>& accel_m_s2,
       gyro[i] = gyroOn() ? toRaw(gyro_rad_s[i], gyro_lsb_per_rad_s) : icm::kInvalidSample;
     }
   }
+  if (clip_samples_ > 0) {
+    --clip_samples_;
+    const std::int16_t full_scale = clip_positive_ ? std::int16_t{32767} : std::int16_t{-32767};
+    clip_positive_ = !clip_positive_;
+    accel.fill(full_scale);
+    gyro.fill(full_scale);
+  } else if (invalid_samples_ > 0) {
+    --invalid_samples_;
+    accel.fill(icm::kInvalidSample);
+    gyro.fill(icm::kInvalidSample);
+  }
   last_accel_ = accel;
   last_gyro_ = gyro;
   has_last_ = true;

@@ -80,6 +80,12 @@ class Icm42688Model final : public spi::SpiBus {
   void failNextTransfers(int count) noexcept { fail_transfers_ = count; }
   /// Sets INT_STATUS.FIFO_FULL as if the FIFO had just overflowed (contents untouched).
   void forceOverflow() noexcept;
+  /// The next `count` samples read full scale (+-32767) on every axis of both sensors, the sign
+  /// alternating from sample to sample: a vibration far beyond the range (a broken propeller, a
+  /// loose mount), so that the saturated readings average out instead of tilting the estimate.
+  void clipNextSamples(int count) noexcept { clip_samples_ = count; }
+  /// The next `count` samples read -32768 on every axis (the sensor's invalid-sample marker).
+  void invalidateNextSamples(int count) noexcept { invalid_samples_ = count; }
 
   // --- Inspection and pokes (tests, scenarios) ---------------------------------------------
   /// A register's stored value, without read side effects.
@@ -127,6 +133,9 @@ class Icm42688Model final : public spi::SpiBus {
   bool frozen_ = false;
   int corrupt_headers_ = 0;
   int fail_transfers_ = 0;
+  int clip_samples_ = 0;
+  bool clip_positive_ = true;  ///< the sign of the next clipped sample
+  int invalid_samples_ = 0;
 
   Icm42688ModelCounters counters_;
 };
