@@ -42,6 +42,9 @@ class FaultInjector {
   std::size_t apply(std::int64_t now_ns, EscBank& escs, Icm42688Model& imu,
                     FaultHooks* hooks = nullptr) noexcept;
 
+  /// Moves the release the script's times count from (none applied since is moved back).
+  void setRelease(std::int64_t release_ns) noexcept { release_ns_ = release_ns; }
+
   [[nodiscard]] std::size_t applied() const noexcept { return next_; }
   [[nodiscard]] std::size_t total() const noexcept { return events_.size(); }
   /// Events this host could not play (see FaultHooks).

@@ -52,6 +52,13 @@ class VehicleEmulator {
   void reportRotorsTo(EscBank& escs) const noexcept;
   /// Brings the plant, the IMU and the register model up to host time now_ns (earlier: no-op).
   void advanceTo(std::int64_t now_ns);
+  /// Moves a hold that has not ended yet to end at release_ns (qrecover-emu counts its --hold
+  /// from the moment it is ready, which a loaded machine may take long to be).
+  void holdUntil(std::int64_t release_ns) noexcept {
+    if (hold_ && time_ns_ < config_.hold_until_ns) {
+      config_.hold_until_ns = release_ns;
+    }
+  }
 
   [[nodiscard]] Icm42688Model& imuRegisters() noexcept { return registers_; }
   [[nodiscard]] const Icm42688Model& imuRegisters() const noexcept { return registers_; }

@@ -321,10 +321,9 @@ int main(int argc, char** argv) {
   const double duration_s = options.duration_s > 0.0         ? options.duration_s
                             : !options.scenario_path.empty() ? scenario.duration_s
                                                              : 0.0;
-  const std::int64_t stop_ns =
-      duration_s > 0.0 ? start_ns + hold_ns +
-                             static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS))
-                       : INT64_MAX;
+  const auto duration_ns = static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS));
+  std::int64_t release_ns = start_ns + hold_ns;
+  std::int64_t stop_ns = duration_s > 0.0 ? release_ns + duration_ns : INT64_MAX;
   if (trace) {
     for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
       trace->write(bank.esc(i), start_ns, 0, "start");
@@ -350,6 +349,15 @@ int main(int argc, char** argv) {
       std::printf("qrecover-emu: ready on %s\n", interface.c_str());
       std::fflush(stdout);
       ready = true;
+      if (hold_ns > 0) {
+        // The hold counts from here: a loaded machine may take long to create the IMU's node,
+        // and the daemon can only start now.
+        release_ns = now_ns + hold_ns;
+        stop_ns = duration_s > 0.0 ? release_ns + duration_ns : INT64_MAX;
+        faults.setRelease(release_ns);
+        const std::lock_guard lock(vehicle_mutex);
+        vehicle.holdUntil(release_ns);
+      }
     }
     {
       // The plant up to now under the ESCs' last outputs; the ESCs then report its motors.
@@ -388,7 +396,7 @@ int main(int argc, char** argv) {
     sleepUntil(deadline_ns);
     const std::int64_t lateness_ns = monotonicNs() - deadline_ns;
     loop.max_lateness_ns = std::max(loop.max_lateness_ns, lateness_ns);
-    if (deadline_ns >= start_ns + hold_ns) {
+    if (deadline_ns >= release_ns) {
       loop.max_lateness_in_flight_ns = std::max(loop.max_lateness_in_flight_ns, lateness_ns);
     }
     if (lateness_ns >= kPeriodNs) {
