@@ -106,26 +106,27 @@ bool EmuCanFaults::canLink(bool up) noexcept {
   return done;
 }
 
-bool EmuCanFaults::canFlood(std::int64_t until_ns) noexcept {
+bool EmuCanFaults::canFlood(std::int64_t duration_ns) noexcept {
   stopFlood();
   const int fd = openSocket(interface_);
   if (fd < 0) {
     return false;
   }
-  flooder_ = std::thread([this, fd, until_ns] { flood(fd, until_ns); });
+  flooder_ = std::thread([this, fd, duration_ns] { flood(fd, duration_ns); });
   return true;
 }
 
-void EmuCanFaults::flood(int fd, std::int64_t until_ns) noexcept {
+void EmuCanFaults::flood(int fd, std::int64_t duration_ns) noexcept {
+  const auto monotonic_ns = [] {
+    timespec now{};
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return std::int64_t{now.tv_sec} * 1'000'000'000 + now.tv_nsec;
+  };
+  const std::int64_t until_ns = monotonic_ns() + duration_ns;
   can_frame frame{};
   frame.can_id = kFloodFrameId | CAN_EFF_FLAG;
   frame.len = 8;
-  for (;;) {
-    timespec now{};
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    if (stop_flood_.load() || std::int64_t{now.tv_sec} * 1'000'000'000 + now.tv_nsec >= until_ns) {
-      break;
-    }
+  while (!stop_flood_.load() && monotonic_ns() < until_ns) {
     while (::write(fd, &frame, sizeof frame) == static_cast<ssize_t>(sizeof frame)) {
       flood_sent_.fetch_add(1);
     }

@@ -36,7 +36,7 @@ class EmuCanFaults final : public FaultHooks {
 
   bool canErrorFrames(int count) noexcept override;
   bool canLink(bool up) noexcept override;
-  bool canFlood(std::int64_t until_ns) noexcept override;
+  bool canFlood(std::int64_t duration_ns) noexcept override;
   bool stopSetpoints() noexcept override { return false; }
   bool stallLoop(std::int64_t /*duration_ns*/) noexcept override { return false; }
 
@@ -52,8 +52,8 @@ class EmuCanFaults final : public FaultHooks {
   void closeSocket() noexcept;
   void stopFlood() noexcept;
   /// The flood's thread: writes frames until the queue refuses one, waits kFloodRetryNs, again,
-  /// until `until_ns` (CLOCK_MONOTONIC).
-  void flood(int fd, std::int64_t until_ns) noexcept;
+  /// for `duration_ns` from its own start (a loaded machine may start it late).
+  void flood(int fd, std::int64_t duration_ns) noexcept;
 
   std::string interface_;
   int fd_ = -1;

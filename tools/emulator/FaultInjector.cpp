@@ -74,7 +74,7 @@ bool FaultInjector::inject(const plant::FaultEvent& event, std::int64_t now_ns, 
     case plant::FaultKind::kCanLinkUp:
       return hooks != nullptr && hooks->canLink(true);
     case plant::FaultKind::kCanFlood:
-      return hooks != nullptr && hooks->canFlood(now_ns + duration_ns);
+      return hooks != nullptr && hooks->canFlood(duration_ns);
     case plant::FaultKind::kSetpointStop:
       return hooks != nullptr && hooks->stopSetpoints();
     case plant::FaultKind::kLoopStall:

@@ -24,7 +24,8 @@ class FaultHooks {
   /// The CAN faults; false when this host cannot play them (the injector then says so).
   virtual bool canErrorFrames(int count) noexcept = 0;
   virtual bool canLink(bool up) noexcept = 0;
-  virtual bool canFlood(std::int64_t until_ns) noexcept = 0;
+  /// A flood of `duration_ns` from now.
+  virtual bool canFlood(std::int64_t duration_ns) noexcept = 0;
   /// The daemon's side: false where the daemon runs as its own process (qrecover-emu), whose
   /// setpoints come from qrecoverctl and whose stalls from --test-only-stall-at-cycle.
   virtual bool stopSetpoints() noexcept = 0;

@@ -109,8 +109,8 @@ bool ClosedLoopSim::canLink(bool up) noexcept {
   return true;
 }
 
-bool ClosedLoopSim::canFlood(std::int64_t until_ns) noexcept {
-  loop_transport_.floodUntil(until_ns);
+bool ClosedLoopSim::canFlood(std::int64_t duration_ns) noexcept {
+  loop_transport_.floodUntil(clock_.nowNs() + duration_ns);
   return true;
 }
 

@@ -105,7 +105,7 @@ class ClosedLoopSim final : private emu::FaultHooks {
   // emu::FaultHooks: the script's faults beyond the vehicle's parts.
   bool canErrorFrames(int count) noexcept override;
   bool canLink(bool up) noexcept override;
-  bool canFlood(std::int64_t until_ns) noexcept override;
+  bool canFlood(std::int64_t duration_ns) noexcept override;
   bool stopSetpoints() noexcept override;
   bool stallLoop(std::int64_t duration_ns) noexcept override;
 
