@@ -28,14 +28,26 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Scenario, EveryShippedScenarioLoads) {
-  for (const char* name :
-       {"hover.toml", "tilt_sweep.toml", "wall_0p5.toml", "wall_2p0.toml", "faults/esc_silent.toml",
-        "faults/esc_errors.toml", "faults/esc_reboot.toml", "faults/imu_frozen.toml",
-        "faults/imu_transfer_errors.toml", "faults/imu_bad_headers.toml",
-        "faults/imu_overflow.toml", "faults/imu_who_am_i.toml", "faults/imu_clipping.toml",
-        "faults/imu_invalid_samples.toml", "faults/can_error_frames.toml",
-        "faults/can_link_down.toml", "faults/can_flood.toml", "faults/loop_stall.toml",
-        "faults/setpoint_stop.toml"}) {
+  for (const char* name : {"hover.toml",
+                           "tilt_sweep.toml",
+                           "wall_0p5.toml",
+                           "wall_2p0.toml",
+                           "faults/esc_silent.toml",
+                           "faults/esc_errors.toml",
+                           "faults/esc_reboot.toml",
+                           "faults/imu_frozen.toml",
+                           "faults/imu_transfer_errors.toml",
+                           "faults/imu_bad_headers.toml",
+                           "faults/imu_overflow.toml",
+                           "faults/imu_who_am_i.toml",
+                           "faults/imu_clipping.toml",
+                           "faults/imu_invalid_samples.toml",
+                           "faults/can_error_frames.toml",
+                           "faults/can_link_down.toml",
+                           "faults/can_flood.toml",
+                           "faults/can_flood_long.toml",
+                           "faults/loop_stall.toml",
+                           "faults/setpoint_stop.toml"}) {
     EXPECT_NO_THROW(loadScenario(scenarioPath(name))) << name;
   }
   const Scenario wall = loadScenario(scenarioPath("wall_2p0.toml"));

@@ -1,21 +1,27 @@
 // Fault scenarios on the bench path: qrecover-emu plays a script of
-// tools/emulator/scenarios/faults/ on its ESCs over vcan and its ICM-42688-P over spidev (CUSE)
-// while qrecoverd hovers the vehicle, and the daemon's journal lines show the reaction
-// docs/FAULTS.md promises. The same scripts run in process with exact assertions
+// tools/emulator/scenarios/faults/ on its ESCs over vcan, its ICM-42688-P over spidev (CUSE) and
+// the CAN interface itself, while qrecoverd hovers the vehicle, and the daemon's journal lines
+// show the reaction docs/FAULTS.md promises. The same scripts run in process with exact assertions
 // (tests/sim/FaultScenariosTest); here they prove the path through the kernel: a silent CAN node,
-// and spidev ioctls failing with EIO. Timing in the VM is poor, so only the order of what happens
-// is asserted, with generous timeouts.
+// spidev ioctls failing with EIO, error frames taken in through CAN_RAW_ERR_FILTER, the interface
+// going down (ENETDOWN) and up, a flood filling the interface's queue (ENOBUFS), and the real
+// daemon's loop stalled by its test-only flag. Timing in the VM is poor, so what happens and its
+// accounting are asserted, never its timing, with generous timeouts.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
@@ -54,18 +60,21 @@ class FaultScenarioOnVcan : public ::testing::Test {
     std::filesystem::remove_all(dir_, ignored);
   }
 
-  /// The emulator holds the vehicle still for 15 s (the VM is slow to calibrate and arm), then
-  /// plays the scenario; the daemon arms and streams a level hover meanwhile.
-  void flyScenario(const std::string& name) {
+  /// The emulator holds the vehicle still for 25 s (the VM is slow to start, calibrate and arm:
+  /// the first test of a cold VM took 20 s to get its daemon running), then
+  /// plays the scenario (for up to 120 s: the tests stop it); the daemon arms and streams a level
+  /// hover meanwhile, with `daemon_args` added to its command line.
+  void flyScenario(const std::string& name, const std::vector<std::string>& daemon_args = {},
+                   const std::string& setpoint_duration_s = "60") {
     emulator_ = std::make_unique<Subprocess>(
         std::vector<std::string>{QRECOVER_EMU_PATH, "--config", config_, "--scenario",
                                  std::string(QRECOVER_SCENARIOS) + "/faults/" + name + ".toml",
-                                 "--hold", "15"},
+                                 "--hold", "25", "--duration", "120"},
         (dir_ / "emu.log").string());
     ASSERT_TRUE(emulator_->waitForOutput("ready on", 30s)) << emulator_->output();
-    daemon_ =
-        std::make_unique<Subprocess>(std::vector<std::string>{QRECOVERD_PATH, "--config", config_},
-                                     (dir_ / "daemon.log").string());
+    std::vector<std::string> daemon_argv{QRECOVERD_PATH, "--config", config_};
+    daemon_argv.insert(daemon_argv.end(), daemon_args.begin(), daemon_args.end());
+    daemon_ = std::make_unique<Subprocess>(daemon_argv, (dir_ / "daemon.log").string());
     ASSERT_TRUE(daemon_->waitForOutput("running on", 30s)) << daemon_->output();
     qrecover::testing::RunResult arm;
     for (int attempt = 0; attempt < 40; ++attempt) {
@@ -75,15 +84,51 @@ class FaultScenarioOnVcan : public ::testing::Test {
       }
       std::this_thread::sleep_for(200ms);
     }
-    ASSERT_EQ(arm.status, 0) << arm.output << daemon_->output();
+    ASSERT_EQ(arm.status, 0) << arm.output << daemon_->output() << emulator_->output();
     // The shipped airframe's hover: mass 0.536 kg x g over four 16.95 N motors.
     setpoints_ = std::make_unique<Subprocess>(
         std::vector<std::string>{QRECOVERCTL_PATH, "--socket", socket_, "setpoint", "--thrust",
-                                 "0.0775", "--duration", "60"},
+                                 "0.0775", "--duration", setpoint_duration_s},
         (dir_ / "setpoints.log").string());
     ASSERT_FALSE(emulator_->output().find("fault 1 of") != std::string::npos)
         << "armed only after the fault: the hold was too short for this VM";
-    ASSERT_TRUE(emulator_->waitForOutput("fault 1 of 1 injected", 60s)) << emulator_->output();
+    // "injected", or "not played here" for the daemon's side of a script (loop_stall, ...).
+    ASSERT_TRUE(emulator_->waitForOutput("fault 1 of ", 60s)) << emulator_->output();
+  }
+
+  /// The sum of N over the daemon's journal lines "<prefix> value N".
+  std::uint64_t sumOfValues(const std::string& prefix) const {
+    const std::string log = daemon_->output();
+    const std::regex line(prefix + " value ([0-9]+)");
+    std::uint64_t sum = 0;
+    for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator();
+         ++it) {
+      sum += std::stoull((*it)[1]);
+    }
+    return sum;
+  }
+
+  /// Waits until the lines "<prefix> value N" add up to at least `total`.
+  bool waitForSum(const std::string& prefix, std::uint64_t total, std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (sumOfValues(prefix) >= total) {
+        return true;
+      }
+      std::this_thread::sleep_for(100ms);
+    }
+    return sumOfValues(prefix) >= total;
+  }
+
+  /// Stops the emulator and returns its summary.
+  std::string stopEmulator() {
+    emulator_->signal(SIGTERM);
+    EXPECT_TRUE(emulator_->wait(20s).has_value());
+    return emulator_->output();
+  }
+
+  qrecover::testing::RunResult ctl(const std::string& command) {
+    return runProgram({QRECOVERCTL_PATH, "--socket", socket_, command}, 10s);
   }
 
   std::unique_ptr<VcanLink> link_;
@@ -116,6 +161,151 @@ TEST_F(FaultScenarioOnVcan, SpidevTransfersFailingWithEioReachTheDaemonAsTransfe
   // transfers, CUSE its messages).
   EXPECT_GE(std::stoi(errors[1]), 1) << summary;
   EXPECT_LE(std::stoi(errors[1]), 5) << summary;
+}
+
+TEST_F(FaultScenarioOnVcan, ErrorFramesOnTheBusReachTheDaemonThroughItsErrorFilterAndAreReported) {
+  flyScenario("can_error_frames");
+  // The emulator wrote 20 bus-error frames (CAN_ERR_FLAG); the daemon reports every one, in one
+  // line or, if its loop read them across a second's hold-off, in two.
+  EXPECT_TRUE(waitForSum("can_error_frames \\(can_bus_errors\\)", 20, 30s)) << daemon_->output();
+  const std::string summary = stopEmulator();
+  EXPECT_NE(summary.find("error frames sent 20 (failed 0)"), std::string::npos) << summary;
+  EXPECT_EQ(sumOfValues("can_error_frames \\([a-z_]+\\)"), 20U) << daemon_->output();
+}
+
+TEST_F(FaultScenarioOnVcan, AnInterfaceThatGoesDownFailsSafeAndTheDaemonRecoversWhenItIsBack) {
+  flyScenario("can_link_down");
+  EXPECT_TRUE(daemon_->waitForOutput("can_link_down (can_link_down) value 1", 30s))
+      << daemon_->output();
+  EXPECT_TRUE(daemon_->waitForOutput("esc_stale motor", 30s)) << daemon_->output();
+  EXPECT_TRUE(daemon_->waitForOutput("state_changed ARMED -> FAILSAFE", 30s)) << daemon_->output();
+  EXPECT_TRUE(daemon_->waitForOutput("can_link_up value 1", 30s)) << daemon_->output();
+  // Back on the bus: the ESCs report again, and once the operator disarms the daemon arms again.
+  const std::string log = daemon_->output();
+  const std::size_t up = log.find("can_link_up value 1");
+  ASSERT_NE(up, std::string::npos);
+  bool fresh_after = false;
+  for (int waited = 0; waited < 300 && !fresh_after; ++waited) {
+    fresh_after = daemon_->output().find("esc_fresh motor", up) != std::string::npos;
+    std::this_thread::sleep_for(100ms);
+  }
+  EXPECT_TRUE(fresh_after) << daemon_->output();
+  setpoints_.reset();
+  EXPECT_EQ(ctl("disarm").status, 0);
+  qrecover::testing::RunResult arm;
+  for (int attempt = 0; attempt < 50 && arm.status != 0; ++attempt) {
+    arm = ctl("arm");
+    std::this_thread::sleep_for(200ms);
+  }
+  EXPECT_EQ(arm.status, 0) << arm.output << daemon_->output();
+  const std::string summary = stopEmulator();
+  EXPECT_NE(summary.find("link changes 2"), std::string::npos) << summary;
+}
+
+TEST_F(FaultScenarioOnVcan, AFloodThatFillsTheInterfacesQueueMakesTheDaemonDropAndReportFrames) {
+  // vcan has no bandwidth: a token bucket at 300 kbit/s (2340 frames/s, more than the VM's
+  // traffic) stands for the bus, so that the flood keeps the queue full.
+  ASSERT_EQ(std::system("tc qdisc add dev vcfault0 root tbf rate 300kbit burst 160 limit 160"), 0);
+  flyScenario("can_flood_long");
+  const bool reported = daemon_->waitForOutput("can_tx_dropped (can_queue_full) value", 30s);
+  // Every drop the journal reports is in the daemon's counter; the counter may hold the last
+  // second's, not yet reported.
+  std::this_thread::sleep_for(2s);
+  const qrecover::testing::RunResult status = ctl("status");
+  const std::string summary = stopEmulator();
+  const std::string all = status.output + daemon_->output() + summary;
+  EXPECT_TRUE(reported) << all;
+  std::smatch dropped;
+  ASSERT_TRUE(std::regex_search(status.output, dropped, std::regex("can_tx_dropped=([0-9]+)")))
+      << all;
+  EXPECT_GT(sumOfValues("can_tx_dropped \\(can_queue_full\\)"), 0U) << all;
+  EXPECT_LE(sumOfValues("can_tx_dropped \\(can_queue_full\\)"), std::stoull(dropped[1])) << all;
+  std::smatch refused;
+  ASSERT_TRUE(std::regex_search(summary, refused, std::regex("refused, queue full: ([0-9]+)")))
+      << summary;
+  EXPECT_GT(std::stoull(refused[1]), 0U) << "the flood never filled the queue: " << all;
+}
+
+TEST_F(FaultScenarioOnVcan, TheRealLoopStalledByItsFlagReportsItsMissedPeriods) {
+  // The script is the in-process one; here the daemon's own flag stalls its loop 100 ms in cycle
+  // 8000 (after the arming: the VM makes a few hundred cycles a second).
+  const std::string record = (dir_ / "cycles.csv").string();
+  flyScenario("loop_stall", {"--test-only-stall-at-cycle", "8000", "--test-only-stall-ms", "100",
+                             "--record", record});
+  EXPECT_NE(emulator_->output().find("fault 1 of 1 not played here"), std::string::npos)
+      << emulator_->output();
+  bool past = false;
+  for (int waited = 0; waited < 1200 && !past; ++waited) {
+    std::smatch cycle;
+    const std::string line = ctl("status").output;
+    past = std::regex_search(line, cycle, std::regex("cycle=([0-9]+)")) &&
+           std::stoull(cycle[1]) > 8200U;
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_TRUE(past) << daemon_->output();
+  // That the ESCs ride out a short stall (no command timeout, the vehicle stays armed) is asserted
+  // in process (tests/sim/FaultScenariosTest): here a loaded VM stalls the emulator itself for
+  // seconds, which times its ESCs out whatever the daemon does.
+  stopEmulator();
+  setpoints_.reset();
+  daemon_->signal(SIGTERM);
+  ASSERT_TRUE(daemon_->wait(20s).has_value());
+  const std::string log = daemon_->output();
+  std::smatch stopped;
+  ASSERT_TRUE(std::regex_search(log, stopped, std::regex("missed periods ([0-9]+)"))) << log;
+  const std::uint64_t missed = std::stoull(stopped[1]);
+  // Every overrun line's periods are in the counter (the last second's may be unreported).
+  EXPECT_GT(sumOfValues("overrun"), 0U) << log;
+  EXPECT_LE(sumOfValues("overrun"), missed) << log;
+  // The record: across the stalled cycle (index 7999) the missed periods rose by the stall's 100
+  // at least (the VM may sleep longer, or lose records, which only adds).
+  std::ifstream csv(record);
+  std::string row;
+  std::getline(csv, row);  // the header names the column
+  std::size_t missed_column = 0;
+  {
+    std::stringstream names(row);
+    std::size_t index = 0;
+    for (std::string name; std::getline(names, name, ','); ++index) {
+      if (name == "missed_periods") {
+        missed_column = index;
+      }
+    }
+  }
+  ASSERT_GT(missed_column, 1U) << row;
+  std::uint64_t before = 0;
+  std::uint64_t after = 0;
+  bool have_before = false;
+  bool have_after = false;
+  while (std::getline(csv, row)) {
+    std::vector<std::string> fields;
+    std::stringstream cells(row);
+    for (std::string cell; std::getline(cells, cell, ',');) {
+      fields.push_back(cell);
+    }
+    ASSERT_GT(fields.size(), missed_column) << row;
+    const std::uint64_t cycle = std::stoull(fields[1]);
+    const std::uint64_t row_missed = std::stoull(fields[missed_column]);
+    if (cycle <= 7999U) {
+      before = row_missed;
+      have_before = true;
+    } else if (cycle >= 8000U && !have_after) {
+      after = row_missed;
+      have_after = true;
+    }
+  }
+  ASSERT_TRUE(have_before && have_after);
+  EXPECT_GE(after - before, 100U);
+}
+
+TEST_F(FaultScenarioOnVcan, ASetpointStreamThatStopsMakesTheRealDaemonFailSafe) {
+  // qrecoverctl streams for 5 s and stops: the daemon's timeout is 1 s in this config.
+  flyScenario("setpoint_stop", {}, "5");
+  EXPECT_TRUE(daemon_->waitForOutput("setpoint_timeout (setpoint_timeout)", 60s))
+      << daemon_->output();
+  EXPECT_TRUE(daemon_->waitForOutput("state_changed ARMED -> FAILSAFE (setpoint_timeout)", 30s))
+      << daemon_->output();
+  EXPECT_NE(ctl("status").output.find("state=failsafe"), std::string::npos) << daemon_->output();
 }
 
 }  // namespace
