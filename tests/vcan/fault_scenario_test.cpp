@@ -191,7 +191,12 @@ TEST_F(FaultScenarioOnVcan, AnInterfaceThatGoesDownFailsSafeAndTheDaemonRecovers
   }
   EXPECT_TRUE(fresh_after) << daemon_->output();
   setpoints_.reset();
-  EXPECT_EQ(ctl("disarm").status, 0);
+  // Retried: in a loaded VM a reply can take longer than qrecoverctl waits.
+  qrecover::testing::RunResult disarm;
+  for (int attempt = 0; attempt < 20 && disarm.status != 0; ++attempt) {
+    disarm = ctl("disarm");
+  }
+  EXPECT_EQ(disarm.status, 0) << disarm.output;
   qrecover::testing::RunResult arm;
   for (int attempt = 0; attempt < 50 && arm.status != 0; ++attempt) {
     arm = ctl("arm");
@@ -203,9 +208,10 @@ TEST_F(FaultScenarioOnVcan, AnInterfaceThatGoesDownFailsSafeAndTheDaemonRecovers
 }
 
 TEST_F(FaultScenarioOnVcan, AFloodThatFillsTheInterfacesQueueMakesTheDaemonDropAndReportFrames) {
-  // vcan has no bandwidth: a token bucket at 300 kbit/s (2340 frames/s, more than the VM's
-  // traffic) stands for the bus, so that the flood keeps the queue full.
-  ASSERT_EQ(std::system("tc qdisc add dev vcfault0 root tbf rate 300kbit burst 160 limit 160"), 0);
+  // vcan has no bandwidth: a token bucket at 150 kbit/s (1170 frames/s, more than the VM's
+  // traffic of a few hundred cycles a second) stands for the bus, so that the flood keeps the
+  // queue full.
+  ASSERT_EQ(std::system("tc qdisc add dev vcfault0 root tbf rate 150kbit burst 160 limit 160"), 0);
   flyScenario("can_flood_long");
   const bool reported = daemon_->waitForOutput("can_tx_dropped (can_queue_full) value", 30s);
   // Every drop the journal reports is in the daemon's counter; the counter may hold the last

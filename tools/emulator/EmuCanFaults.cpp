@@ -4,6 +4,7 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include <net/if.h>
+#include <sched.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <time.h>
@@ -131,8 +132,9 @@ void EmuCanFaults::flood(int fd, std::int64_t duration_ns) noexcept {
       flood_sent_.fetch_add(1);
     }
     flood_refused_.fetch_add(1);  // ENOBUFS: the queue is full, as intended
-    const timespec pause{.tv_sec = 0, .tv_nsec = kFloodRetryNs};
-    nanosleep(&pause, nullptr);
+    // Back at once when the bus has carried a frame: a sleep, however short, lasts milliseconds
+    // on a loaded machine, long enough for the queue to drain.
+    sched_yield();
   }
   ::close(fd);
 }

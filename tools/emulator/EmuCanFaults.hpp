@@ -5,8 +5,8 @@
 // interface set down and up (SIOCSIFFLAGS, as `ip link set` does; needs CAP_NET_ADMIN), and a
 // flood of priority-0 frames from a babbling node that keeps the interface's transmit queue full
 // (on vcan a qdisc with a rate, e.g. tbf, stands for the bus's bandwidth: without one the queue
-// never fills), from a thread of its own that refills the queue every 50 us while it lasts. The
-// daemon's side of a script (setpoint_stop, loop_stall) is not played here.
+// never fills), from a thread of its own that refills the queue as soon as it can while it lasts.
+// The daemon's side of a script (setpoint_stop, loop_stall) is not played here.
 #include <atomic>
 #include <cstdint>
 #include <string>
@@ -44,14 +44,11 @@ class EmuCanFaults final : public FaultHooks {
   [[nodiscard]] EmuCanFaultCounters counters() const noexcept;
 
  private:
-  /// Between two attempts of the flood to refill the queue [ns]: well below the time the bus
-  /// (the qdisc's rate) takes to carry one frame, so that the queue stays full.
-  static constexpr std::int64_t kFloodRetryNs = 50'000;
   /// A raw socket bound to the interface, opened again after the link went down.
   static int openSocket(const std::string& interface) noexcept;
   void closeSocket() noexcept;
   void stopFlood() noexcept;
-  /// The flood's thread: writes frames until the queue refuses one, waits kFloodRetryNs, again,
+  /// The flood's thread: writes frames until the queue refuses one, yields the CPU, again,
   /// for `duration_ns` from its own start (a loaded machine may start it late).
   void flood(int fd, std::int64_t duration_ns) noexcept;
 
