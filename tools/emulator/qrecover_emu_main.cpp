@@ -23,6 +23,7 @@
 #include "can/dronecan/ArmingStatus.hpp"
 #include "can/dronecan/RawCommand.hpp"
 #include "config/ConfigReport.hpp"
+#include "tools/emulator/EmuCanFaults.hpp"
 #include "tools/emulator/EmuOptions.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/FaultInjector.hpp"
@@ -308,6 +309,7 @@ int main(int argc, char** argv) {
 
   EscBank bank(*transport, escConfigs(config, options.resume_after_timeout));
   qrecover::emu::FaultInjector faults(scenario.faults, start_ns + hold_ns);
+  qrecover::emu::EmuCanFaults can_faults(interface);
   std::optional<qrecover::emu::TraceWriter> trace;
   if (trace_file) {
     trace.emplace(trace_file.get());
@@ -319,10 +321,9 @@ int main(int argc, char** argv) {
   const double duration_s = options.duration_s > 0.0         ? options.duration_s
                             : !options.scenario_path.empty() ? scenario.duration_s
                                                              : 0.0;
-  const std::int64_t stop_ns =
-      duration_s > 0.0 ? start_ns + hold_ns +
-                             static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS))
-                       : INT64_MAX;
+  const auto duration_ns = static_cast<std::int64_t>(duration_s * static_cast<double>(kNsPerS));
+  std::int64_t release_ns = start_ns + hold_ns;
+  std::int64_t stop_ns = duration_s > 0.0 ? release_ns + duration_ns : INT64_MAX;
   if (trace) {
     for (std::size_t i = 0; i < EscBank::kEscCount; ++i) {
       trace->write(bank.esc(i), start_ns, 0, "start");
@@ -348,13 +349,25 @@ int main(int argc, char** argv) {
       std::printf("qrecover-emu: ready on %s\n", interface.c_str());
       std::fflush(stdout);
       ready = true;
+      if (hold_ns > 0) {
+        // The hold counts from here: a loaded machine may take long to create the IMU's node,
+        // and the daemon can only start now.
+        release_ns = now_ns + hold_ns;
+        stop_ns = duration_s > 0.0 ? release_ns + duration_ns : INT64_MAX;
+        faults.setRelease(release_ns);
+        const std::lock_guard lock(vehicle_mutex);
+        vehicle.holdUntil(release_ns);
+      }
     }
     {
       // The plant up to now under the ESCs' last outputs; the ESCs then report its motors.
       const std::lock_guard lock(vehicle_mutex);
       vehicle.advanceTo(now_ns);
-      if (faults.apply(now_ns, bank, vehicle.imuRegisters()) > 0) {
-        std::printf("qrecover-emu: fault %zu of %zu injected\n", faults.applied(), faults.total());
+      const std::size_t skipped_before = faults.skipped();
+      if (faults.apply(now_ns, bank, vehicle.imuRegisters(), &can_faults) > 0) {
+        std::printf(
+            "qrecover-emu: fault %zu of %zu %s\n", faults.applied(), faults.total(),
+            faults.skipped() > skipped_before ? "not played here (the daemon's side)" : "injected");
         std::fflush(stdout);
       }
       vehicle.reportRotorsTo(bank);
@@ -383,7 +396,7 @@ int main(int argc, char** argv) {
     sleepUntil(deadline_ns);
     const std::int64_t lateness_ns = monotonicNs() - deadline_ns;
     loop.max_lateness_ns = std::max(loop.max_lateness_ns, lateness_ns);
-    if (deadline_ns >= start_ns + hold_ns) {
+    if (deadline_ns >= release_ns) {
       loop.max_lateness_in_flight_ns = std::max(loop.max_lateness_in_flight_ns, lateness_ns);
     }
     if (lateness_ns >= kPeriodNs) {
@@ -411,5 +424,14 @@ int main(int argc, char** argv) {
                 static_cast<double>(loop.max_lateness_in_flight_ns) / 1e6);
   }
   printImuSummary(vehicle, cuse.get());
+  const qrecover::emu::EmuCanFaultCounters injected = can_faults.counters();
+  std::printf(
+      "qrecover-emu: can faults: error frames sent %llu (failed %llu), link changes %llu, flood "
+      "frames sent %llu (refused, queue full: %llu)\n",
+      static_cast<unsigned long long>(injected.error_frames_sent),
+      static_cast<unsigned long long>(injected.error_frames_failed),
+      static_cast<unsigned long long>(injected.link_changes),
+      static_cast<unsigned long long>(injected.flood_frames_sent),
+      static_cast<unsigned long long>(injected.flood_frames_refused));
   return 0;
 }
