@@ -8,20 +8,26 @@
 # change a bit.
 # The row kernels (derivatives, Lax-Friedrichs stage), the hot loops, built three times: for
 # the x86-64 baseline (SSE2), AVX2 and AVX-512F, picked at run time by the CPU (Kernels.cpp).
-# With contraction off no build emits an FMA, so all give the same bits (tests/reach).
-foreach(isa baseline avx2 avx512)
+# With contraction off no build emits an FMA, so all give the same bits (tests/reach). Other
+# targets (the arm64 cross build) build the baseline only, vectorized for their own SIMD.
+set(reach_isas baseline)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  list(APPEND reach_isas avx2 avx512)
+endif()
+foreach(isa IN LISTS reach_isas)
   add_library(qrecover_reach_fd_${isa} OBJECT KernelsIsa.cpp)
   qrecover_target_defaults(qrecover_reach_fd_${isa})
   target_compile_definitions(qrecover_reach_fd_${isa} PRIVATE QRECOVER_REACH_ISA=${isa})
   target_compile_options(qrecover_reach_fd_${isa} PRIVATE -ffp-contract=off -O3)
+  list(APPEND reach_isa_objects $<TARGET_OBJECTS:qrecover_reach_fd_${isa}>)
 endforeach()
-target_compile_options(qrecover_reach_fd_avx2 PRIVATE -mavx2)
-target_compile_options(qrecover_reach_fd_avx512 PRIVATE -mavx512f -mprefer-vector-width=512)
+if(TARGET qrecover_reach_fd_avx2)
+  target_compile_options(qrecover_reach_fd_avx2 PRIVATE -mavx2)
+  target_compile_options(qrecover_reach_fd_avx512 PRIVATE -mavx512f -mprefer-vector-width=512)
+endif()
 
 add_library(qrecover_reach STATIC
-  $<TARGET_OBJECTS:qrecover_reach_fd_baseline>
-  $<TARGET_OBJECTS:qrecover_reach_fd_avx2>
-  $<TARGET_OBJECTS:qrecover_reach_fd_avx512>
+  ${reach_isa_objects}
   Kernels.cpp
   Grid.cpp
   GuardTableWriter.cpp

@@ -15,6 +15,7 @@ namespace qrecover::reach {
   void laxFriedrichsStage(const StageRow<Real>&);                                           \
   }
 QRECOVER_DECLARE_ISA(baseline)
+#if defined(__x86_64__)
 QRECOVER_DECLARE_ISA(avx2)
 QRECOVER_DECLARE_ISA(avx512)
 #undef QRECOVER_DECLARE_ISA
@@ -28,6 +29,21 @@ bool avx512Available() noexcept {
   static const bool available = __builtin_cpu_supports("avx512f") != 0;
   return available;
 }
+#else
+#undef QRECOVER_DECLARE_ISA
+// Elsewhere (arm64) only the baseline is built (CMakeLists.txt); the x86 builds are never
+// available, and asking for one runs the baseline.
+namespace avx2 = baseline;
+namespace avx512 = baseline;
+
+bool avx2Available() noexcept {
+  return false;
+}
+
+bool avx512Available() noexcept {
+  return false;
+}
+#endif
 
 template <class Real>
 void upwindDerivatives(Scheme scheme, const StencilRows<Real>& v, std::size_t n, Real invDx,
