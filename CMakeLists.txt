@@ -30,6 +30,9 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
+# Install rules without a COMPONENT belong to the vehicle's package (cmake/Packaging.cmake).
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME qrecoverd)
+
 # Every project header is included by its path from the repository root,
 # e.g. #include "can/dronecan/Frame.hpp", so an include names its module.
 set(QRECOVER_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
@@ -49,5 +52,5 @@ if(QRECOVER_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# The kernel settings the real-time loop relies on (systemd-sysctl applies them at boot).
-install(FILES systemd/sysctl.d/60-qrecoverd.conf DESTINATION lib/sysctl.d)
+# `cpack` (tools/package): the .deb packages of what `cmake --install` installs.
+include(cmake/Packaging.cmake)

@@ -3,8 +3,9 @@
 # /usr/bin/...: install with CMAKE_INSTALL_PREFIX=/usr (the default of a package build).
 include(GNUInstallDirs)
 
-install(TARGETS qrecoverd qrecoverctl qrecover-esc qrecover-emu
-        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS qrecoverd qrecoverctl qrecover-esc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The emulated vehicle, for hardware-in-the-loop benches: its own package (qrecover-emu).
+install(TARGETS qrecover-emu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT emulator)
 
 # /etc/qrecover, whatever the prefix (qrecoverd's default --config is /etc/qrecover/qrecoverd.toml):
 # the shipped configuration and the guard table computed for it (reachability.guard_table is
@@ -12,7 +13,8 @@ install(TARGETS qrecoverd qrecoverctl qrecover-esc qrecover-emu
 install(FILES ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml ${CMAKE_SOURCE_DIR}/config/guard_recovery.qrt
         DESTINATION /etc/qrecover)
 
-install(FILES qrecoverd.service qrecover-emu.service DESTINATION lib/systemd/system)
+install(FILES qrecoverd.service DESTINATION lib/systemd/system)
+install(FILES qrecover-emu.service DESTINATION lib/systemd/system COMPONENT emulator)
 install(FILES sysusers.d/qrecover.conf DESTINATION lib/sysusers.d)
 install(FILES udev/60-qrecover-spidev.rules DESTINATION lib/udev/rules.d)
 install(FILES network/80-qrecover-can.network DESTINATION lib/systemd/network)
@@ -21,7 +23,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sysctl.d)
 endif()
 
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/tools/emulator/scenarios/
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/qrecover/scenarios FILES_MATCHING PATTERN "*.toml")
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/qrecover/scenarios COMPONENT emulator
+        FILES_MATCHING PATTERN "*.toml")
 install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/docs/OPERATIONS.md
               ${CMAKE_SOURCE_DIR}/docs/CONFIG.md ${CMAKE_SOURCE_DIR}/docs/FAULTS.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})

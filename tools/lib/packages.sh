@@ -11,6 +11,16 @@ QRECOVER_BUILD_PACKAGES=(
 QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 # tools/qrecover-bench: cyclictest (the kernel's own wake-up latency) and the load generator.
 QRECOVER_BENCH_PACKAGES=(rt-tests stress-ng)
+# tools/package: dpkg-shlibdeps (dpkg-dev) and file, which CPack's Depends computation runs.
+QRECOVER_PACKAGING_PACKAGES=(dpkg-dev file)
+# The arm64 cross build (tools/package --arch arm64, tools/test): the cross compiler, the arm64
+# -dev packages through multiarch (Eigen, nlohmann-json and idlc stay the host's, above) and
+# qemu-user for its tests. Needs the arm64 architecture first: ensure_architecture arm64.
+QRECOVER_ARM64_PACKAGES=(
+  crossbuild-essential-arm64 qemu-user-static
+  libsystemd-dev:arm64 libtomlplusplus-dev:arm64 libfuse3-dev:arm64 cyclonedds-dev:arm64
+  libgtest-dev:arm64 libgmock-dev:arm64
+)
 # The test VM (tools/vm-run) and what runs inside it.
 QRECOVER_VM_PACKAGES=(
   qemu-system-x86 busybox-static cpio kmod systemd
@@ -32,4 +42,16 @@ ensure_packages() {
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -q >/dev/null || return 1
   apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null || return 1
+}
+
+# ensure_architecture ARCH: lets dpkg install ARCH's packages beside the host's (multiarch); the
+# next ensure_packages that misses one of them runs apt-get update and fetches ARCH's lists.
+ensure_architecture() {
+  dpkg --print-foreign-architectures | grep -qx "$1" && return 0
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "qrecover: the $1 architecture is not enabled and not root: dpkg --add-architecture $1" >&2
+    return 1
+  fi
+  echo "qrecover: enabling the $1 architecture (dpkg --add-architecture $1)" >&2
+  dpkg --add-architecture "$1"
 }
