@@ -1,19 +1,22 @@
-# The qrecoverd command line, run as a user would: exit status and message.
+# The qrecoverd command line, run as a user would: exit status and message. In the arm64 cross
+# build the daemon runs under qemu-user (the emulator is empty natively), and these tests are
+# among the ones run there (label arm64): the packaged binary reads the shipped config and table.
 set(expect ${CMAKE_SOURCE_DIR}/tests/support/expect-run)
+set(qrecoverd ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:qrecoverd>)
 add_test(NAME qrecoverd_check_config_accepts_shipped
   COMMAND ${expect} 0 "qrecoverd.toml: valid"
-          $<TARGET_FILE:qrecoverd> --check-config ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml)
+          ${qrecoverd} --check-config ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml)
 add_test(NAME qrecoverd_check_config_rejects_out_of_range
   COMMAND ${expect} 1 "out_of_range.toml:3:[0-9]+: loop.priority = 120 is out of range: allowed 1..99"
-          $<TARGET_FILE:qrecoverd> --check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/out_of_range.toml)
+          ${qrecoverd} --check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/out_of_range.toml)
 add_test(NAME qrecoverd_check_config_rejects_missing_file
   COMMAND ${expect} 1 "no_such_file.toml: cannot open"
-          $<TARGET_FILE:qrecoverd> --check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/no_such_file.toml)
+          ${qrecoverd} --check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/no_such_file.toml)
 add_test(NAME qrecoverd_rejects_unknown_arguments
-  COMMAND ${expect} 2 "usage: qrecoverd" $<TARGET_FILE:qrecoverd> --frobnicate)
+  COMMAND ${expect} 2 "usage: qrecoverd" ${qrecoverd} --frobnicate)
 set_tests_properties(qrecoverd_check_config_accepts_shipped
   qrecoverd_check_config_rejects_out_of_range qrecoverd_check_config_rejects_missing_file
-  qrecoverd_rejects_unknown_arguments PROPERTIES LABELS unit)
+  qrecoverd_rejects_unknown_arguments PROPERTIES LABELS "unit;arm64")
 
 # Without real-time privileges (no capabilities, a 64 KiB RLIMIT_MEMLOCK and
 # RLIMIT_RTPRIO 0) the daemon says so and refuses to start, unless the
@@ -22,12 +25,12 @@ set(unprivileged setpriv --bounding-set=-all --inh-caps=-all
                  prlimit --memlock=65536:65536 --rtprio=0:0)
 add_test(NAME qrecoverd_refuses_to_start_without_realtime
   COMMAND ${expect} 1 "cannot lock memory .*refusing to start \\(loop.allow_non_realtime = false\\)"
-          ${unprivileged} $<TARGET_FILE:qrecoverd> --config ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml)
+          ${unprivileged} ${qrecoverd} --config ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml)
 add_test(NAME qrecoverd_non_realtime_run_goes_on_to_open_the_bus
   COMMAND ${expect} 1 "cannot open the ESC bus: SocketCAN interface \"qrnosuchcan0\""
-          ${unprivileged} $<TARGET_FILE:qrecoverd> --config ${CMAKE_CURRENT_SOURCE_DIR}/data/non_realtime.toml)
+          ${unprivileged} ${qrecoverd} --config ${CMAKE_CURRENT_SOURCE_DIR}/data/non_realtime.toml)
 set_tests_properties(qrecoverd_refuses_to_start_without_realtime
-  qrecoverd_non_realtime_run_goes_on_to_open_the_bus PROPERTIES LABELS unit)
+  qrecoverd_non_realtime_run_goes_on_to_open_the_bus PROPERTIES LABELS "unit;arm64")
 
 qrecover_add_gtest(period_scheduler_test
   SOURCES period_scheduler_test.cpp
