@@ -5,6 +5,26 @@ find_package(GTest REQUIRED)
 # labelled `tsan` (what tools/test runs under ThreadSanitizer).
 add_custom_target(tsan_tests)
 
+# The unit tests that also run on arm64: tools/test cross-builds them
+# (cmake/toolchain-aarch64-linux-gnu.cmake, target arm64_tests) and runs the label
+# `arm64` under qemu-user. The code whose results could depend on the CPU (char
+# signedness, alignment, FMA contraction, which GCC does by default on aarch64) and
+# which the vehicle runs: the DroneCAN codec and the CAN transport's pure parts, the
+# configuration, the IMU driver and its FIFO parsing, the estimator and the collision
+# detector, the controller and the allocation, the loop core, the guard-table loader
+# with the shipped table, the reachability kernels, the telemetry mapping and DDS
+# publisher, the command protocol, the flight-state file and the ring; and that the
+# real-time paths allocate nothing there too. Left to amd64: the long closed-loop
+# simulations (paper experiments, Monte Carlo, falsification: minutes under
+# emulation, and the plant is a bench tool, not the vehicle's code) and the tests
+# that start other programs of the build (no binfmt_misc for arm64 here).
+set(QRECOVER_ARM64_TESTS
+  dronecan_test can_transport_test config_test icm42688_test icm42688_alloc_test
+  estimation_test estimation_alloc_test collision_detector_test control_test control_alloc_test
+  loop_core_test loop_core_alloc_test recovery_guard_test reach_test telemetry_test
+  command_protocol_test flight_state_test ring_test)
+add_custom_target(arm64_tests)
+
 # qrecover_add_gtest(NAME SOURCES a.cpp ... LIBS lib ... [LABELS l ...])
 # Builds one GoogleTest binary and registers each of its test cases with
 # ctest. Tests labelled `vcan` need SocketCAN and run inside the test VM
@@ -17,6 +37,10 @@ function(qrecover_add_gtest name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   if("tsan" IN_LIST ARG_LABELS)
     add_dependencies(tsan_tests ${name})
+  endif()
+  if(name IN_LIST QRECOVER_ARM64_TESTS)
+    list(APPEND ARG_LABELS arm64)
+    add_dependencies(arm64_tests ${name})
   endif()
   # gtest_discover_tests (CMake 3.25) splits a list-valued PROPERTIES entry,
   # so it gets the first label only; a file that ctest reads after the
