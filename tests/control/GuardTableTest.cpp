@@ -103,7 +103,9 @@ TEST(GuardTable, TheGuardIsTheWorseOfTheTwoAxes) {
   GuardState s;
   s.tilt_rad = {0.5, -1.0};
   s.rate_rad_s = {1.0, 2.0};
-  EXPECT_DOUBLE_EQ(table->value(s), std::max(linear(0.5, 1.0), linear(-1.0, 2.0)));
+  // The table interpolates and linear() computes the same plane by other expressions: with FMA
+  // contraction (GCC's default on aarch64) they round apart by a few ulps (5 on arm64).
+  EXPECT_NEAR(table->value(s), std::max(linear(0.5, 1.0), linear(-1.0, 2.0)), 1e-12);
   s.rate_rad_s.y() = 20.0;
   EXPECT_EQ(table->value(s), GuardTable::kOutsideGrid);
   EXPECT_FALSE(table->inside(s));

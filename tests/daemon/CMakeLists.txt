@@ -1,6 +1,7 @@
 # The qrecoverd command line, run as a user would: exit status and message. In the arm64 cross
-# build the daemon runs under qemu-user (the emulator is empty natively), and these tests are
-# among the ones run there (label arm64): the packaged binary reads the shipped config and table.
+# build the daemon runs under qemu-user (the emulator is empty natively), and the command-line
+# checks are among the tests run there (label arm64): the packaged binary reads the shipped
+# config. The two starts below are not: under qemu-user the daemon's start does not return.
 set(expect ${CMAKE_SOURCE_DIR}/tests/support/expect-run)
 set(qrecoverd ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:qrecoverd>)
 add_test(NAME qrecoverd_check_config_accepts_shipped
@@ -30,7 +31,7 @@ add_test(NAME qrecoverd_non_realtime_run_goes_on_to_open_the_bus
   COMMAND ${expect} 1 "cannot open the ESC bus: SocketCAN interface \"qrnosuchcan0\""
           ${unprivileged} ${qrecoverd} --config ${CMAKE_CURRENT_SOURCE_DIR}/data/non_realtime.toml)
 set_tests_properties(qrecoverd_refuses_to_start_without_realtime
-  qrecoverd_non_realtime_run_goes_on_to_open_the_bus PROPERTIES LABELS "unit;arm64")
+  qrecoverd_non_realtime_run_goes_on_to_open_the_bus PROPERTIES LABELS unit)
 
 qrecover_add_gtest(period_scheduler_test
   SOURCES period_scheduler_test.cpp
