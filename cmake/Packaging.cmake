@@ -101,4 +101,5 @@ include(CPack)
 # cross build: tools/package) can build just these before cpack. A new program with an install
 # rule joins this list.
 add_custom_target(packaged_programs)
-add_dependencies(packaged_programs qrecoverd qrecoverctl qrecover-esc qrecover-emu)
+add_dependencies(packaged_programs qrecoverd qrecoverctl qrecover-esc qrecover-emu qrecover-recorder
+  qrecover-replay qrecover-top)
