@@ -21,7 +21,6 @@
 #include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -29,6 +28,7 @@
 #include "can/dronecan/ArmingStatus.hpp"
 #include "can/dronecan/RawCommand.hpp"
 #include "tests/support/BusCapture.hpp"
+#include "tests/support/CsvTable.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -37,6 +37,7 @@ namespace {
 using namespace std::chrono_literals;
 using qrecover::can::CanFrame;
 using qrecover::testing::BusCapture;
+using qrecover::testing::CsvTable;
 using qrecover::testing::dataTypeOf;
 using qrecover::testing::runProgram;
 using qrecover::testing::RunResult;
@@ -115,20 +116,17 @@ struct TraceLine {
   int output = 0;
   std::string reason;
 };
+// qrecover-emu --trace: time_ns,node_id,esc_index,output,reason.
 std::vector<TraceLine> readTrace(const std::string& path) {
+  const CsvTable trace = CsvTable::read(path);
+  const std::size_t time = trace.column("time_ns");
+  const std::size_t node = trace.column("node_id");
+  const std::size_t output = trace.column("output");
+  const std::size_t reason = trace.column("reason");
   std::vector<TraceLine> lines;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // time_ns,node_id,esc_index,output,reason
-  while (std::getline(in, line)) {
-    std::stringstream fields(line);
-    std::string time, node, index, output, reason;
-    std::getline(fields, time, ',');
-    std::getline(fields, node, ',');
-    std::getline(fields, index, ',');
-    std::getline(fields, output, ',');
-    std::getline(fields, reason, ',');
-    lines.push_back({std::stoll(time), std::stoi(node), std::stoi(output), reason});
+  for (std::size_t row = 0; row < trace.rows(); ++row) {
+    lines.push_back({trace.integer(row, time), static_cast<int>(trace.integer(row, node)),
+                     static_cast<int>(trace.integer(row, output)), trace.text(row, reason)});
   }
   return lines;
 }
