@@ -1,6 +1,7 @@
 # The configuration: qrecoverd.toml read with toml++ into one typed Config, validated against
 # the schema table (Schema.cpp), which also yields the defaults and the documentation.
 add_library(qrecover_config
+  BoundedFile.cpp
   ConfigError.cpp
   ConfigLoader.cpp
   ConfigReport.cpp

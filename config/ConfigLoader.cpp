@@ -5,11 +5,7 @@
 
 #include <toml++/toml.h>
 
-#include <cerrno>
-#include <fstream>
-#include <sstream>
-#include <system_error>
-
+#include "config/BoundedFile.hpp"
 #include "config/CrossFieldChecks.hpp"
 #include "config/ErrorList.hpp"
 #include "config/Schema.hpp"
@@ -103,10 +99,32 @@ LoadResult fileError(const std::string& file, std::string message) {
   return {std::nullopt, errors.take()};
 }
 
+// TOML forbids control characters in strings and comments; a NUL would also cut a path short
+// where it reaches the C library. toml++ lets some through, so the text is checked first.
+std::optional<SourcePosition> firstNulByte(std::string_view text) {
+  SourcePosition position{1, 1};
+  for (const char c : text) {
+    if (c == '\0') {
+      return position;
+    }
+    if (c == '\n') {
+      ++position.line;
+      position.column = 1;
+    } else {
+      ++position.column;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 LoadResult loadString(std::string_view text, std::string_view source_name) {
   ErrorList errors{std::string(source_name)};
+  if (const auto nul = firstNulByte(text)) {
+    errors.add(*nul, "", "a NUL byte: not allowed anywhere in a TOML file");
+    return {std::nullopt, errors.take()};
+  }
   toml::table root;
   try {
     root = toml::parse(text, source_name);
@@ -138,21 +156,12 @@ LoadResult loadString(std::string_view text, std::string_view source_name) {
 }
 
 LoadResult loadFile(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::error_code status_error;
-  if (std::filesystem::is_directory(path, status_error)) {
-    return fileError(file, "cannot read: is a directory");
+  std::string error;
+  const std::optional<std::string> contents = readBoundedRegularFile(path, kMaxConfigBytes, error);
+  if (!contents) {
+    return fileError(path.string(), error);
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    return fileError(file, "cannot open: " + std::generic_category().message(errno));
-  }
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  if (in.bad()) {
-    return fileError(file, "cannot read: " + std::generic_category().message(errno));
-  }
-  return loadString(contents.str(), file);
+  return loadString(*contents, path.string());
 }
 
 }  // namespace qrecover::config

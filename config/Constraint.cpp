@@ -17,7 +17,17 @@ template <typename... Handlers>
 Overloaded(Handlers...) -> Overloaded<Handlers...>;
 
 std::string lengthRange(const StringRule& rule) {
-  return std::to_string(rule.min_length) + ".." + std::to_string(rule.max_length) + " characters";
+  return std::to_string(rule.min_length) + ".." + std::to_string(rule.max_length) +
+         " printable characters";
+}
+
+// A NUL (TOML's \u0000) would cut a path short where it reaches the C library; a newline or an
+// escape sequence in a name would forge lines in the journal. No key needs either.
+bool hasControlCharacter(const std::string& text) {
+  return std::any_of(text.begin(), text.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return byte < 0x20 || byte == 0x7F;
+  });
 }
 
 }  // namespace
@@ -95,6 +105,9 @@ std::optional<std::string> violation(const Constraint& constraint, const Scalar&
             }
             if (text.size() > rule.max_length) {
               return "is too long";
+            }
+            if (hasControlCharacter(text)) {
+              return "contains a control character";
             }
             if (rule.absolute_path && (text.empty() || text.front() != '/')) {
               return "is not an absolute path";

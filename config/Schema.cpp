@@ -232,7 +232,7 @@ const std::vector<KeySpec>& schema() {
 
       // [reachability]
       {"reachability", "guard_table", "", StringRule{1, 255}, stringValue("guard_recovery.qrt"),
-       "Guard table file; a relative path is looked up next to this file, then in the shipped set.",
+       "Guard table file; a relative path is looked up in the folder of this file.",
        bind<&Config::reachability, &Reachability::guard_table>()},
       {"reachability", "horizon_s", "s", FloatRange{0.1, 3.0}, floatValue(1.0),
        "Recovery capture set: states that reach the recovery target set within this.",

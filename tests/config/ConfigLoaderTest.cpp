@@ -1,12 +1,16 @@
 // The loader as a whole: unknown keys, syntax errors, missing files, several errors at once,
 // the error format, and a hand-checked file that sets every member.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "config/BoundedFile.hpp"
 #include "config/ConfigLoader.hpp"
 
 namespace qrecover::config {
@@ -209,7 +213,66 @@ TEST(ConfigLoaderTest, MissingFileIsOneErrorNamingTheFile) {
 TEST(ConfigLoaderTest, ADirectoryIsOneErrorNamingIt) {
   const auto result = loadFile(kData);
   ASSERT_EQ(result.errors.size(), 1U);
-  EXPECT_EQ(result.errors[0].toString(), kData.string() + ": cannot read: is a directory");
+  EXPECT_EQ(result.errors[0].toString(),
+            kData.string() + ": cannot read: is a directory, not a regular file");
+}
+
+// Only a regular file is read: a FIFO with no writer would block the reader forever (the test's
+// timeout is the failure), a device like /dev/zero would never end.
+TEST(ConfigLoaderTest, AFifoOrADeviceIsOneErrorAndNeverBlocks) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("config_fifo_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path fifo = dir / "fifo.toml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto from_fifo = loadFile(fifo);
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(from_fifo.errors.size(), 1U);
+  EXPECT_EQ(from_fifo.errors[0].toString(),
+            fifo.string() + ": cannot read: is a FIFO, not a regular file");
+
+  const auto from_device = loadFile("/dev/zero");
+  ASSERT_EQ(from_device.errors.size(), 1U);
+  EXPECT_EQ(from_device.errors[0].toString(),
+            "/dev/zero: cannot read: is a character device, not a regular file");
+}
+
+TEST(ConfigLoaderTest, AFileLargerThanTheLimitIsRefusedUnread) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("config_big_" + std::to_string(::getpid()));
+  {
+    std::ofstream out(path);
+    out << std::string(kMaxConfigBytes, '#') << "\n";  // one comment line, one byte too many
+  }
+  const auto result = loadFile(path);
+  std::filesystem::remove(path);
+  ASSERT_EQ(result.errors.size(), 1U);
+  EXPECT_EQ(result.errors[0].line, 0);
+  EXPECT_NE(result.errors[0].message.find("larger than the 1048576 allowed"), std::string::npos)
+      << result.errors[0].message;
+}
+
+// A NUL cuts a path short where it reaches the C library: refused as a raw byte (with its line
+// and column) and as TOML's escape \u0000 inside a string (naming the key and the rule).
+TEST(ConfigLoaderTest, ANulByteOrAControlCharacterInAStringIsAnError) {
+  const std::string raw = std::string("[can]\ninterface = \"vc") + '\0' + "an0\"\n";
+  const auto from_raw = loadString(raw, "nul.toml");
+  ASSERT_EQ(from_raw.errors.size(), 1U);
+  EXPECT_EQ(from_raw.errors[0].toString(),
+            "nul.toml:2:16: a NUL byte: not allowed anywhere in a TOML file");
+
+  const auto escaped = loadString("[can]\ninterface = \"vc\\u0000an0\"\n", "escaped.toml");
+  ASSERT_EQ(escaped.errors.size(), 1U);
+  EXPECT_EQ(escaped.errors[0].line, 2);
+  EXPECT_EQ(escaped.errors[0].key, "can.interface");
+  EXPECT_NE(escaped.errors[0].message.find("contains a control character: allowed 1..15 "
+                                           "printable characters"),
+            std::string::npos)
+      << escaped.errors[0].message;
+
+  const auto newline = loadString("[command]\ngroup = \"qre\\ncover\"\n", "newline.toml");
+  ASSERT_EQ(newline.errors.size(), 1U);
+  EXPECT_EQ(newline.errors[0].key, "command.group");
 }
 
 TEST(ConfigLoaderTest, ReportsEveryErrorOfAFileInFileOrder) {
