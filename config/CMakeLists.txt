@@ -21,3 +21,9 @@ target_link_libraries(qrecover_config PRIVATE tomlplusplus::tomlplusplus)
 add_executable(qrecover-config-doc doc_main.cpp)
 qrecover_target_defaults(qrecover-config-doc)
 target_link_libraries(qrecover-config-doc PRIVATE qrecover_config)
+
+# The source tree's config/qrecoverd.toml (ShippedConfigFile.hpp), for development tools and tests
+# only: an installed program finds its files beside the config it is given.
+add_library(qrecover_shipped_config_file INTERFACE)
+target_compile_definitions(qrecover_shipped_config_file INTERFACE
+  QRECOVER_SHIPPED_CONFIG_FILE="${PROJECT_SOURCE_DIR}/config/qrecoverd.toml")

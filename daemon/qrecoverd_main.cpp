@@ -5,6 +5,7 @@
 #include <string>
 
 #include "config/ConfigReport.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/Daemon.hpp"
 #include "daemon/shell/DaemonOptions.hpp"
 
@@ -26,6 +27,13 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (options->mode == DaemonOptions::Mode::kCheckConfig) {
+    // Everything the daemon loads at start from the files, loaded the same way.
+    if (const auto guard = qrecover::daemon::loadStartGuard(*config, options->config_path);
+        !guard.error.empty()) {
+      std::fprintf(stderr, "%s\n%s: invalid (1 error)\n", guard.error.c_str(),
+                   options->config_path.c_str());
+      return 1;
+    }
     std::printf("%s: valid\n", options->config_path.c_str());
     return 0;
   }

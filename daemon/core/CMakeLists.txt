@@ -16,6 +16,3 @@ qrecover_target_defaults(qrecover_loop_core)
 target_link_libraries(qrecover_loop_core PUBLIC
   qrecover_esc_link qrecover_spi qrecover_estimation qrecover_control qrecover_config
   Eigen3::Eigen)
-# The guard table a relative reachability.guard_table falls back to (RecoveryGuard.cpp).
-target_compile_definitions(qrecover_loop_core PRIVATE
-  QRECOVER_SHIPPED_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -1,15 +1,10 @@
 #include "daemon/core/RecoveryGuard.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <numbers>
 
+#include "config/BoundedFile.hpp"
 #include "daemon/core/LoopCore.hpp"
-
-#ifndef QRECOVER_SHIPPED_CONFIG_DIR
-#error "QRECOVER_SHIPPED_CONFIG_DIR must name the shipped config directory"
-#endif
 
 namespace qrecover::daemon {
 namespace {
@@ -84,37 +79,42 @@ std::vector<control::GuardParameter> recoveryGuardParameters(const config::Confi
 std::filesystem::path guardTablePath(const config::Config& config,
                                      const std::filesystem::path& config_file) {
   const std::filesystem::path table(config.reachability.guard_table);
-  if (table.is_absolute()) {
-    return table;
-  }
-  if (!config_file.empty()) {
-    const std::filesystem::path beside = config_file.parent_path() / table;
-    std::error_code ec;
-    if (std::filesystem::exists(beside, ec)) {
-      return beside;
-    }
-  }
-  return std::filesystem::path(QRECOVER_SHIPPED_CONFIG_DIR) / table;
+  return table.is_absolute() ? table : config_file.parent_path() / table;
 }
 
 RecoveryGuardLoad loadRecoveryGuard(const config::Config& config,
                                     const std::filesystem::path& config_file) {
   RecoveryGuardLoad load;
   const std::filesystem::path path = guardTablePath(config, config_file);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    load.error = "guard table " + path.string() + ": cannot open";
+  std::string error;
+  const std::optional<std::string> bytes =
+      config::readBoundedRegularFile(path, kMaxGuardTableBytes, error);
+  if (!bytes) {
+    load.error = "guard table " + path.string() + ": " + error;
     return load;
   }
-  std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto* first = reinterpret_cast<const std::byte*>(chars.data());
+  const auto* first = reinterpret_cast<const std::byte*>(bytes->data());
   const std::vector<control::GuardParameter> expected = recoveryGuardParameters(config);
-  auto table = control::GuardTable::parse(std::span<const std::byte>(first, chars.size()), expected,
-                                          path.string(), &load.error);
+  auto table = control::GuardTable::parse(std::span<const std::byte>(first, bytes->size()),
+                                          expected, path.string(), &load.error);
   if (table) {
     load.table = std::make_unique<control::GuardTable>(std::move(*table));
   }
   return load;
+}
+
+StartGuardLoad loadStartGuard(const config::Config& config,
+                              const std::filesystem::path& config_file) {
+  if (!config.recovery.enabled) {
+    return {};  // the baseline flies without a table
+  }
+  RecoveryGuardLoad load = loadRecoveryGuard(config, config_file);
+  if (!load.table) {
+    return {.table = nullptr,
+            .error = config_file.string() + ": reachability.guard_table = \"" +
+                     config.reachability.guard_table + "\": " + load.error};
+  }
+  return {.table = std::move(load.table), .error = {}};
 }
 
 }  // namespace qrecover::daemon

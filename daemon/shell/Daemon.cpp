@@ -133,15 +133,12 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   // Checked first, before any device is opened.
   LoopCoreConfig core_config = loopCoreConfigFrom(config);
   core_config.resume_window_ns = resume_within_ns;
-  RecoveryGuardLoad guard;
-  if (config.recovery.enabled) {
-    guard = loadRecoveryGuard(config, options.config_path);
-    if (!guard.table) {
-      logMessage(LOG_ERR, guard.error + "; refusing to start");
-      return 1;
-    }
-    core_config.guard = guard.table.get();
+  const StartGuardLoad guard = loadStartGuard(config, options.config_path);
+  if (!guard.error.empty()) {
+    logMessage(LOG_ERR, guard.error + "; refusing to start");
+    return 1;
   }
+  core_config.guard = guard.table.get();
   const RealtimeStatus memory = lockProcessMemory(rt_options);
   if (!memory.ok) {
     logMessage(LOG_ERR, "cannot lock memory (" + memory.message +

@@ -20,13 +20,14 @@ qrecover_add_gtest(recovery_guard_test
   LIBS qrecover_loop_core
   LABELS unit)
 target_compile_definitions(recovery_guard_test PRIVATE
-  QRECOVER_SHIPPED_CONFIG="${PROJECT_SOURCE_DIR}/config/qrecoverd.toml")
+  QRECOVER_SHIPPED_CONFIG="${PROJECT_SOURCE_DIR}/config/qrecoverd.toml"
+  QRECOVER_CONFIG_DOC="${PROJECT_SOURCE_DIR}/docs/CONFIG.md")
 
 # The shipped table's coast model of the motor lag: the lag as a third state, flown from the
 # table's set against the table's worst-case disturbance.
 qrecover_add_gtest(lag_model_test
   SOURCES LagModelTest.cpp
-  LIBS qrecover_reach_recovery
+  LIBS qrecover_reach_recovery qrecover_shipped_config_file
   LABELS unit)
 
 # qrecover-reach regenerates the shipped guard table bit for bit from the shipped config, with

@@ -15,6 +15,7 @@
 #include <cstdlib>
 
 #include "config/Config.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "tools/reach/RecoverySets.hpp"
 #include "tools/reach/systems/RecoveryAxisWithLag.hpp"
@@ -82,7 +83,8 @@ double timeToTarget(const systems::RecoveryAxisWithLag<double>& model,
 LagFlights flyTheTableSet(const config::Config& config, double lag_s, std::size_t stride) {
   const daemon::RecoveryAxisModel m = daemon::recoveryAxisModel(config, 0);
   const systems::RecoveryAxisWithLag<double> model(recoveryAxisParams(m), lag_s);
-  const daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config, {});
+  const daemon::RecoveryGuardLoad load =
+      daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   EXPECT_TRUE(load.table) << load.error;
   LagFlights flights;
   if (!load.table) {

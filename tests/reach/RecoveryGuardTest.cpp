@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "config/ConfigLoader.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
@@ -76,7 +77,7 @@ TEST(RecoveryGuard, RefusesACorruptedOrMissingTable) {
   std::ofstream(broken, std::ios::binary)
       .write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 
-  // Relative path: the table next to the config file wins over the shipped one.
+  // Relative path: the table next to the config file, and nowhere else.
   const std::filesystem::path config_file = dir / "qrecoverd.toml";
   EXPECT_EQ(guardTablePath(shipped(), config_file), broken);
   RecoveryGuardLoad load = loadRecoveryGuard(shipped(), config_file);
@@ -90,6 +91,57 @@ TEST(RecoveryGuard, RefusesACorruptedOrMissingTable) {
   EXPECT_FALSE(load.table);
   EXPECT_NE(load.error.find("cannot open"), std::string::npos) << load.error;
   std::filesystem::remove_all(dir);
+}
+
+// A relative table never falls back to another folder (the source tree's, as it once did, which
+// put a path of the build machine into the flight binary): beside the config or not at all.
+TEST(RecoveryGuard, ARelativeTableIsLookedUpBesideTheConfigOnly) {
+  const std::filesystem::path elsewhere = std::filesystem::temp_directory_path() / "qrecover-none";
+  EXPECT_EQ(guardTablePath(shipped(), elsewhere / "qrecoverd.toml"),
+            elsewhere / "guard_recovery.qrt");
+  const RecoveryGuardLoad load = loadRecoveryGuard(shipped(), elsewhere / "qrecoverd.toml");
+  EXPECT_FALSE(load.table);
+  EXPECT_NE(load.error.find("cannot open"), std::string::npos) << load.error;
+}
+
+// What the daemon and --check-config load at start: the table with recovery on, none for the
+// baseline (whose table may be missing), and an error naming the config file and the key.
+TEST(RecoveryGuard, TheStartLoadNamesTheConfigAndTheKeyAndSkipsTheBaseline) {
+  const StartGuardLoad loaded = loadStartGuard(shipped(), QRECOVER_SHIPPED_CONFIG);
+  EXPECT_TRUE(loaded.table);
+  EXPECT_TRUE(loaded.error.empty()) << loaded.error;
+
+  config::Config config = shipped();
+  config.reachability.guard_table = "absent.qrt";
+  const StartGuardLoad missing = loadStartGuard(config, "/nowhere/qrecoverd.toml");
+  EXPECT_FALSE(missing.table);
+  EXPECT_EQ(
+      missing.error.rfind("/nowhere/qrecoverd.toml: reachability.guard_table = \"absent.qrt\": "
+                          "guard table /nowhere/absent.qrt: cannot open",
+                          0),
+      0U)
+      << missing.error;
+
+  config.recovery.enabled = false;
+  const StartGuardLoad baseline = loadStartGuard(config, "/nowhere/qrecoverd.toml");
+  EXPECT_FALSE(baseline.table);
+  EXPECT_TRUE(baseline.error.empty()) << baseline.error;
+}
+
+// docs/CONFIG.md names every config key a table records, so that a person knows which edits
+// call for a new table.
+TEST(RecoveryGuard, TheConfigDocNamesEveryKeyTheTableRecords) {
+  std::ifstream in(QRECOVER_CONFIG_DOC);
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  const std::string doc = contents.str();
+  const std::size_t section = doc.find("## The guard table and the keys it depends on");
+  ASSERT_NE(section, std::string::npos);
+  const std::string text = doc.substr(section, doc.find("\n## ", section + 1) - section);
+  for (const control::GuardParameter& parameter : recoveryGuardParameters(shipped())) {
+    EXPECT_NE(text.find("`" + parameter.name + "`"), std::string::npos)
+        << parameter.name << " is missing from docs/CONFIG.md's guard table section";
+  }
 }
 
 }  // namespace

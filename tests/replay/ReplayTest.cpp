@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "config/ShippedConfigFile.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/CycleCsvRecorder.hpp"
 #include "tests/support/Subprocess.hpp"
@@ -67,7 +68,8 @@ const Flight& wallHit() {
 }
 
 std::unique_ptr<control::GuardTable> guardOf(const config::Config& config) {
-  daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config, {});
+  daemon::RecoveryGuardLoad load =
+      daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   EXPECT_TRUE(load.table) << load.error;
   return std::move(load.table);
 }
@@ -181,6 +183,10 @@ TEST(Replay, TheProgramExitsZeroOnTheRecordingAndOneOnAnAlteredOne) {
       std::filesystem::temp_directory_path() / ("replay_cli_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto config = dir / "qrecoverd.toml";
+  // As on the vehicle: the guard table beside the config.
+  std::filesystem::copy_file(config::shippedConfigFile().parent_path() / "guard_recovery.qrt",
+                             dir / "guard_recovery.qrt",
+                             std::filesystem::copy_options::overwrite_existing);
   {
     std::ofstream out(config);
     char line[256];

@@ -21,6 +21,7 @@
 #include <random>
 
 #include "config/Config.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "control/FlightModes.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "tools/plant/Scenario.hpp"
@@ -111,7 +112,8 @@ Flight fly(const config::Config& base, int axis, double tilt_rad, double rate_ra
 
 TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetThroughTheLoopCore) {
   const config::Config config = config::defaults();
-  const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
+  const daemon::RecoveryGuardLoad guard =
+      daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   ASSERT_TRUE(guard.table) << guard.error;
   const control::GuardTable& table = *guard.table;
   const double horizon_s = config.reachability.horizon_s;
@@ -165,7 +167,8 @@ TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetThroughTheLoopCo
 // turning away from level) is not captured within 0.3 s by the same loop core.
 TEST(GuardFalsification, AStateFarOutsideTheSetIsNotCaptured) {
   const config::Config config = config::defaults();
-  const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
+  const daemon::RecoveryGuardLoad guard =
+      daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   ASSERT_TRUE(guard.table) << guard.error;
   const double th = 150.0 * kDeg;
   const double w = 900.0 * kDeg;  // away from level
@@ -180,7 +183,8 @@ TEST(GuardFalsification, AStateFarOutsideTheSetIsNotCaptured) {
 // the set: the falsification flights see the difference between a true and a false set.
 TEST(GuardFalsification, AVehicleFarWeakerThanTheSetAssumesMissesFromSomeStatesInsideIt) {
   const config::Config config = config::defaults();
-  const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
+  const daemon::RecoveryGuardLoad guard =
+      daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   ASSERT_TRUE(guard.table) << guard.error;
   std::mt19937_64 rng(7);
   const double rate_max = config.reachability.rate_max_deg_s * kDeg;

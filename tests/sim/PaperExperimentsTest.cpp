@@ -13,6 +13,7 @@
 #include <cstdio>
 
 #include "config/Config.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "tools/sim/Experiment.hpp"
 
@@ -65,7 +66,8 @@ TEST(PaperExperiments, TwoMetresPerSecondWithRecovery) {
   const ModeStep& to_recovery = r.modes[2];
   EXPECT_EQ(to_recovery.cause, control::ModeCause::kGuardHolds);
   EXPECT_LE(to_recovery.guard_value, 0.0);
-  const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config::defaults(), {});
+  const daemon::RecoveryGuardLoad guard =
+      daemon::loadRecoveryGuard(config::defaults(), qrecover::config::shippedConfigFile());
   ASSERT_TRUE(guard.table) << guard.error;
   EXPECT_LE(guard.table->value(to_recovery.truth), 0.0)
       << "true tilt " << to_recovery.truth.tilt_rad.transpose() << " rad, rate "

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "tests/support/CsvTable.hpp"
+#include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -179,7 +180,8 @@ TEST(DaemonDdsTelemetry, EveryCycleAndEveryEventOfACollisionRunReachPlainSubscri
     out << "[can]\ninterface = \"vcdds0\"\n[esc]\nstatus_timeout_ms = 1000\n"
         << "[command]\nsocket_path = \"" << socket << "\"\ngroup = \"root\"\n"
         << "setpoint_timeout_ms = 1000\n"
-        << "[imu]\nspi_device = \"/dev/spidev-qrdds-" << getpid() << "\"\n"
+        << qrecover::testing::shippedGuardTableToml() << "[imu]\nspi_device = \"/dev/spidev-qrdds-"
+        << getpid() << "\"\n"
         << "gyro_calibration_s = 0.5\n"
         << "[dds]\ndomain_id = " << domain << "\ninterface = \"lo\"\nstate_batch = " << kStateBatch
         << "\n";

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "tests/support/CsvTable.hpp"
+#include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -76,6 +77,7 @@ TEST(ImuHoverOnSpidev, SamplesArriveAtTheOdrAndTheTiltMatchesTheTruth) {
     std::ofstream out(config);
     out << "[can]\ninterface = \"vcimuhov0\"\n[esc]\nstatus_timeout_ms = 500\n"
         << "[command]\nsocket_path = \"" << socket << "\"\ngroup = \"root\"\n"
+        << qrecover::testing::shippedGuardTableToml()
         << "[imu]\nspi_device = \"/dev/spidev-qrhover-" << getpid() << "\"\n"
         << "gyro_calibration_s = 0.5\n"
         << "accel_offset_m_s2 = [" << bias_m_s2[0] << ", " << bias_m_s2[1] << ", " << bias_m_s2[2]

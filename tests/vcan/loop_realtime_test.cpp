@@ -47,6 +47,7 @@
 #include "spi/SpidevBus.hpp"
 #include "tests/support/AllocationCounter.hpp"
 #include "tests/support/PageFaultSampler.hpp"
+#include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -160,6 +161,7 @@ TEST(RealtimeLoopOnVcan, NoSyscallOutsideAllowListNoAllocationNoPageFault) {
   const std::string config_path = (dir / "qrecoverd.toml").string();
   std::ofstream(config_path) << "[can]\ninterface = \"vcrtloop0\"\n"
                              << "[esc]\nstatus_timeout_ms = 500\n"
+                             << qrecover::testing::shippedGuardTableToml()
                              << "[imu]\nspi_device = \"/dev/spidev-qrt-" << getpid() << "\"\n"
                              << "gyro_calibration_s = 0.3\n";
   const auto loaded = config::loadFile(config_path);

@@ -36,7 +36,8 @@ target_link_libraries(qrecover-estimator-bench PRIVATE qrecover_bench_results qr
 add_executable(qrecover-control-bench control_bench.cpp)
 qrecover_target_defaults(qrecover-control-bench)
 target_link_libraries(qrecover-control-bench PRIVATE
-  qrecover_bench_results qrecover_control qrecover_estimation qrecover_loop_core)
+  qrecover_bench_results qrecover_control qrecover_estimation qrecover_loop_core
+  qrecover_shipped_config_file)
 
 # qrecoverd's real-time loop on the emulated vehicle in process: wake-up lateness, cycle and stage
 # times (tools/qrecover-bench sets it beside cyclictest).
@@ -61,7 +62,8 @@ if(benchmark_FOUND)
   add_executable(qrecover-gbench gbench/pure_steps_gbench.cpp)
   qrecover_target_defaults(qrecover-gbench)
   target_link_libraries(qrecover-gbench PRIVATE benchmark::benchmark
-    qrecover_control qrecover_estimation qrecover_loop_core qrecover_dronecan qrecover_spi)
+    qrecover_control qrecover_estimation qrecover_loop_core qrecover_dronecan qrecover_spi
+    qrecover_shipped_config_file)
 else()
   message(STATUS "Google Benchmark not found (libbenchmark-dev): qrecover-gbench not built")
 endif()

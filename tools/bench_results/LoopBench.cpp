@@ -15,6 +15,7 @@
 #include "can/esc/EscLink.hpp"
 #include "can/esc/EscLinkFromConfig.hpp"
 #include "can/memory/MemoryCanBus.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
@@ -132,7 +133,8 @@ std::unique_ptr<control::GuardTable> guardFor(const config::Config& config) {
   if (!config.recovery.enabled) {
     return nullptr;
   }
-  daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config, {});
+  daemon::RecoveryGuardLoad load =
+      daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   return std::move(load.table);  // null on failure: IDLING ends on its timeout
 }
 

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "config/ShippedConfigFile.hpp"
 #include "control/AttitudeThrustController.hpp"
 #include "control/FlightModes.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
@@ -132,8 +133,8 @@ int main(int argc, char** argv) {
     }
   }
   const std::vector<Input> table = makeTable();
-  const qrecover::daemon::RecoveryGuardLoad guard =
-      qrecover::daemon::loadRecoveryGuard(qrecover::config::defaults(), {});
+  const qrecover::daemon::RecoveryGuardLoad guard = qrecover::daemon::loadRecoveryGuard(
+      qrecover::config::defaults(), qrecover::config::shippedConfigFile());
   if (!guard.table) {
     std::fprintf(stderr, "qrecover-control-bench: %s\n", guard.error.c_str());
     return EXIT_FAILURE;

@@ -20,7 +20,8 @@ int usage() {
       "usage: qrecover-replay [--config FILE] RECORDING.csv...\n"
       "  RECORDING  cycle CSV files of one daemon run, in order (qrecoverd --record, or\n"
       "             qrecover-recorder's flight files); '#' lines are the recorder's header\n"
-      "  --config FILE  the qrecoverd.toml the daemon ran with (default: the embedded defaults)\n"
+      "  --config FILE  the qrecoverd.toml the daemon ran with (default: the embedded defaults,\n"
+      "                 with the guard table of /etc/qrecover/, where the package installs it)\n"
       "exit status: 0 no difference, 1 differences, 2 not replayable or usage\n",
       stderr);
   return 2;
@@ -30,7 +31,8 @@ int usage() {
 
 int main(int argc, char** argv) {
   qrecover::config::Config config = qrecover::config::defaults();
-  std::string config_path;
+  // Without --config, only the folder of this path matters: where the package puts the table.
+  std::string config_path = "/etc/qrecover/qrecoverd.toml";
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -59,21 +61,16 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::unique_ptr<qrecover::control::GuardTable> guard;
-  if (config.recovery.enabled) {
-    qrecover::daemon::RecoveryGuardLoad load =
-        qrecover::daemon::loadRecoveryGuard(config, config_path);
-    if (!load.table) {
-      std::fprintf(stderr, "qrecover-replay: %s\n", load.error.c_str());
-      return 2;
-    }
-    guard = std::move(load.table);
+  qrecover::daemon::StartGuardLoad guard = qrecover::daemon::loadStartGuard(config, config_path);
+  if (!guard.error.empty()) {
+    std::fprintf(stderr, "qrecover-replay: %s\n", guard.error.c_str());
+    return 2;
   }
   for (const std::string& line : recording.header) {
     std::printf("#%s\n", line.c_str());
   }
   const qrecover::replay::ReplayResult result =
-      qrecover::replay::replay(config, guard.get(), recording.cycles);
+      qrecover::replay::replay(config, guard.table.get(), recording.cycles);
   std::fputs(qrecover::replay::describe(result).c_str(), stdout);
   if (!result.stopped.empty()) {
     return 2;

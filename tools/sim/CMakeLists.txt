@@ -5,7 +5,7 @@ add_library(qrecover_sim STATIC ClosedLoopSim.cpp Experiment.cpp)
 qrecover_target_defaults(qrecover_sim)
 target_link_libraries(qrecover_sim PUBLIC
   qrecover_loop_core qrecover_vehicle_emulator qrecover_emulator qrecover_esc_link_config
-  qrecover_can_memory)
+  qrecover_can_memory qrecover_shipped_config_file)
 
 add_executable(qrecover-sim qrecover_sim_main.cpp)
 qrecover_target_defaults(qrecover-sim)

@@ -36,12 +36,10 @@ plant::Scenario ClosedLoopSim::withImuOf(const config::Config& config, plant::Sc
   return scenario;
 }
 
-std::unique_ptr<control::GuardTable> ClosedLoopSim::recoveryGuardFor(const config::Config& config) {
-  if (!config.recovery.enabled) {
-    return nullptr;
-  }
-  daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config, {});
-  if (!load.table) {
+std::unique_ptr<control::GuardTable> ClosedLoopSim::recoveryGuardFor(
+    const config::Config& config, const std::filesystem::path& config_file) {
+  daemon::StartGuardLoad load = daemon::loadStartGuard(config, config_file);
+  if (!load.error.empty()) {
     throw std::runtime_error(load.error);
   }
   return std::move(load.table);
@@ -54,7 +52,8 @@ daemon::LoopCoreConfig ClosedLoopSim::withGuard(daemon::LoopCoreConfig core,
 }
 
 ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario& scenario,
-                             RecordObserver observer, double hold_s, std::int64_t start_ns)
+                             RecordObserver observer, double hold_s, std::int64_t start_ns,
+                             const std::filesystem::path& config_file)
     : config_(config),
       period_ns_(1'000'000'000 / std::max(config.loop.rate_hz, 1)),
       start_ns_(start_ns),
@@ -71,7 +70,7 @@ ClosedLoopSim::ClosedLoopSim(const config::Config& config, const plant::Scenario
       link_(loop_transport_, can::escLinkConfigFrom(config)),
       imu_(vehicle_.imuRegisters(), daemon::imuPipelineConfigFrom(config)),
       sink_(std::move(observer)),
-      guard_(recoveryGuardFor(config)),
+      guard_(recoveryGuardFor(config, config_file)),
       core_(withGuard(daemon::loopCoreConfigFrom(config), guard_.get()), clock_, imu_, link_,
             commands_, sink_),
       scheduler_(period_ns_, period_ns_ / 4) {  // the shell's threshold (RealtimeLoop.hpp)

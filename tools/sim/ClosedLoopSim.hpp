@@ -20,12 +20,14 @@
 // setpoint_stop ends the operator's stream: the flight's driver asks setpointsStopped().
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 
 #include "can/esc/EscLink.hpp"
 #include "can/memory/MemoryCanBus.hpp"
 #include "config/Config.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/core/Ports.hpp"
@@ -46,13 +48,16 @@ using RecordObserver = std::function<void(const daemon::Record&)>;
 
 class ClosedLoopSim final : private emu::FaultHooks {
  public:
+  static constexpr std::int64_t kDefaultStartNs = 1'000'000'000;
   /// The loop at config.loop.rate_hz, the plant from `scenario` with the IMU mounted as the
   /// config says; the clock starts at start_ns.
   /// hold_s: a free-mode scenario's vehicle is held still where it starts for this long, then
   /// released with its initial velocity (VehicleEmulatorConfig::hold_until_ns).
+  /// config_file: the file `config` came from, whose folder holds a relative guard table.
   ClosedLoopSim(const config::Config& config, const plant::Scenario& scenario,
                 RecordObserver observer = {}, double hold_s = 0.0,
-                std::int64_t start_ns = 1'000'000'000);
+                std::int64_t start_ns = kDefaultStartNs,
+                const std::filesystem::path& config_file = config::shippedConfigFile());
   ClosedLoopSim(const ClosedLoopSim&) = delete;
   ClosedLoopSim& operator=(const ClosedLoopSim&) = delete;
 
@@ -94,10 +99,11 @@ class ClosedLoopSim final : private emu::FaultHooks {
     RecordObserver observer_;
   };
 
-  /// The config's recovery guard table (loadRecoveryGuard, the shipped one for the embedded
-  /// defaults), null when recovery is off; throws std::runtime_error with the loader's message
-  /// if the table is missing, corrupted or computed for other parameters.
-  static std::unique_ptr<control::GuardTable> recoveryGuardFor(const config::Config& config);
+  /// The config's recovery guard table (daemon::loadStartGuard, as qrecoverd loads it), null when
+  /// recovery is off; throws std::runtime_error with the loader's message if the table is
+  /// missing, corrupted or computed for other parameters.
+  static std::unique_ptr<control::GuardTable> recoveryGuardFor(
+      const config::Config& config, const std::filesystem::path& config_file);
   static daemon::LoopCoreConfig withGuard(daemon::LoopCoreConfig core,
                                           const control::ReachabilityGuard* guard);
 

@@ -75,7 +75,8 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
       collision_event_s = t;
     }
   };
-  ClosedLoopSim sim(config, spec.scenario, observer, spec.hold_s);
+  ClosedLoopSim sim(config, spec.scenario, observer, spec.hold_s, ClosedLoopSim::kDefaultStartNs,
+                    spec.config_file);
   sim_ptr = &sim;
   start_ns = sim.nowNs();
 

@@ -7,11 +7,13 @@
 // sequence, the time from the impact to the recovery target set, the peak tilt and rate, the
 // altitude lost, a crash (the ground touched).
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "config/Config.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "control/FlightModes.hpp"
 #include "daemon/core/Command.hpp"
 #include "daemon/core/Records.hpp"
@@ -22,6 +24,8 @@ namespace qrecover::sim {
 
 struct ExperimentSpec {
   config::Config config;
+  /// The file `config` came from: its folder holds a relative guard table.
+  std::filesystem::path config_file = config::shippedConfigFile();
   plant::Scenario scenario;
   double hold_s = 1.5;   ///< held still before the release [s]: > the gyro calibration
   double after_s = 3.0;  ///< flown after the release [s]

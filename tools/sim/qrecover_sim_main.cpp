@@ -11,6 +11,7 @@
 
 #include "config/Config.hpp"
 #include "config/ConfigReport.hpp"
+#include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/CycleCsvRecorder.hpp"
 #include "tools/plant/GroundTruthCsv.hpp"
 #include "tools/sim/Experiment.hpp"
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
         return 1;
       }
       spec.config = *loaded;
+      spec.config_file = argv[i];
     } else if (arg == "--after" && i + 1 < argc) {
       spec.after_s = std::strtod(argv[++i], nullptr);
       if (!(spec.after_s > 0.0 && spec.after_s <= 60.0)) {
@@ -98,6 +100,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   spec.config.recovery.enabled = !baseline;
+  // The guard table as qrecoverd would load it for this config: a mismatch is an error here too.
+  if (const auto guard = qrecover::daemon::loadStartGuard(spec.config, spec.config_file);
+      !guard.error.empty()) {
+    std::fprintf(stderr, "qrecover-sim: %s\n", guard.error.c_str());
+    return 1;
+  }
   File record_file;
   std::unique_ptr<qrecover::daemon::CycleCsvRecorder> recorder;
   if (!record_path.empty()) {
@@ -120,13 +128,13 @@ int main(int argc, char** argv) {
     };
   }
   const qrecover::sim::ExperimentResult r = qrecover::sim::runExperiment(spec);
-  std::printf("qrecover-sim: %s, %s: armed %s, wall hit %.3f s after the release\n",
-              scenario_path.c_str(), baseline ? "baseline" : "recovery strategy",
-              r.armed ? "yes" : "no", r.impact_s);
+  std::printf("qrecover-sim: %s, %s: armed %s, ", scenario_path.c_str(),
+              baseline ? "baseline" : "recovery strategy", r.armed ? "yes" : "no");
   if (!r.impact) {
-    std::printf("qrecover-sim: the vehicle never reached the wall\n");
+    std::printf("the vehicle never reached the wall\n");
     return 1;
   }
+  std::printf("wall hit %.3f s after the release\n", r.impact_s);
   std::printf("  detected %.1f ms after the first contact\n", r.detection_delay_s * 1e3);
   for (const qrecover::sim::ModeStep& m : r.modes) {
     std::printf("  %+7.3f s  -> %-9s (%s)\n", m.time_s, qrecover::control::toString(m.to),

@@ -19,6 +19,7 @@
 #include "can/dronecan/RawCommand.hpp"
 #include "can/dronecan/Reassembler.hpp"
 #include "config/Config.hpp"
+#include "config/ShippedConfigFile.hpp"
 #include "control/AttitudeThrustController.hpp"
 #include "control/FlightModes.hpp"
 #include "control/ThrustAllocation.hpp"
@@ -44,7 +45,8 @@ const std::vector<Input>& inputs() {
 }
 
 const control::ReachabilityGuard& shippedGuard() {
-  static const daemon::RecoveryGuardLoad load = daemon::loadRecoveryGuard(config::defaults(), {});
+  static const daemon::RecoveryGuardLoad load =
+      daemon::loadRecoveryGuard(config::defaults(), qrecover::config::shippedConfigFile());
   if (!load.table) {
     static const control::NoGuard none{};
     return none;
