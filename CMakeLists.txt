@@ -18,6 +18,10 @@ option(QRECOVER_ASAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(QRECOVER_TSAN "Build with ThreadSanitizer" OFF)
 option(QRECOVER_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(QRECOVER_BUILD_TESTS "Build the tests" ON)
+# qrecoverd-test-hooks: qrecoverd with the --test-only-* options (a stalled or busy loop, a longer
+# resume window) that the VM and systemd tests use. tools/test sets it; the packages never do, and
+# it adds a program of its own: qrecoverd itself never has the hooks.
+option(QRECOVER_TEST_HOOKS "Also build qrecoverd-test-hooks (never installed)" OFF)
 
 include(cmake/Warnings.cmake)
 include(cmake/Sanitizers.cmake)

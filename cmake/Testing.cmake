@@ -63,3 +63,14 @@ function(qrecover_add_gtest name)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
   endif()
 endfunction()
+
+# qrecover_test_uses_hooks(TARGET): TARGET runs qrecoverd-test-hooks where a test needs one of the
+# --test-only-* options (tests/support/DaemonBinary.hpp). Without QRECOVER_TEST_HOOKS those tests
+# skip, which tools/test (which sets the option) would count as failures.
+function(qrecover_test_uses_hooks target)
+  if(QRECOVER_TEST_HOOKS)
+    target_compile_definitions(${target} PRIVATE
+      QRECOVERD_TEST_HOOKS_PATH="$<TARGET_FILE:qrecoverd-test-hooks>")
+    add_dependencies(${target} qrecoverd-test-hooks)
+  endif()
+endfunction()

@@ -8,7 +8,7 @@ add_library(qrecover_cycle_csv STATIC shell/CycleCsvRecorder.cpp)
 qrecover_target_defaults(qrecover_cycle_csv)
 target_link_libraries(qrecover_cycle_csv PUBLIC qrecover_loop_core)
 
-add_library(qrecover_shell STATIC
+set(shell_sources
   shell/DaemonOptions.cpp
   shell/Daemon.cpp
   shell/FlightStateFile.cpp
@@ -16,11 +16,26 @@ add_library(qrecover_shell STATIC
   shell/RealtimeSetup.cpp
   shell/ServiceSupervisor.cpp
   shell/TelemetryThread.cpp)
-qrecover_target_defaults(qrecover_shell)
-target_link_libraries(qrecover_shell PUBLIC
-  qrecover_cycle_csv qrecover_loop_core qrecover_command qrecover_esc_link_config qrecover_can qrecover_config
-  qrecover_telemetry PkgConfig::SYSTEMD Threads::Threads)
+# qrecover_shell_library(NAME): the real-time shell as library NAME.
+function(qrecover_shell_library name)
+  add_library(${name} STATIC ${shell_sources})
+  qrecover_target_defaults(${name})
+  target_link_libraries(${name} PUBLIC
+    qrecover_cycle_csv qrecover_loop_core qrecover_command qrecover_esc_link_config qrecover_can
+    qrecover_config qrecover_telemetry PkgConfig::SYSTEMD Threads::Threads)
+endfunction()
 
+qrecover_shell_library(qrecover_shell)
 add_executable(qrecoverd qrecoverd_main.cpp)
 qrecover_target_defaults(qrecoverd)
 target_link_libraries(qrecoverd PRIVATE qrecover_shell)
+
+# The same daemon with the test hooks compiled in (QRECOVER_TEST_HOOKS in TestFaults.hpp): the
+# shell built a second time, so that no line of the hooks reaches qrecoverd.
+if(QRECOVER_TEST_HOOKS)
+  qrecover_shell_library(qrecover_shell_test_hooks)
+  target_compile_definitions(qrecover_shell_test_hooks PUBLIC QRECOVER_TEST_HOOKS=1)
+  add_executable(qrecoverd-test-hooks qrecoverd_main.cpp)
+  qrecover_target_defaults(qrecoverd-test-hooks)
+  target_link_libraries(qrecoverd-test-hooks PRIVATE qrecover_shell_test_hooks)
+endif()

@@ -123,7 +123,7 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   const sigset_t stop_signals = blockStopSignals();
   const std::string flight_state_path = flightStatePath();
   const std::int64_t resume_within_ns =
-      options.test_resume_within_ns > 0 ? options.test_resume_within_ns : kFlightStateMaxAgeNs;
+      faults.resume_within_ns > 0 ? faults.resume_within_ns : kFlightStateMaxAgeNs;
   const std::optional<FlightState> resume =
       takePredecessorFlightState(flight_state_path, resume_within_ns);
   ServiceSupervisor supervisor({.flight_state_path = flight_state_path});

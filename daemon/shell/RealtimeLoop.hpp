@@ -57,7 +57,9 @@ class RealtimeLoop {
       core_.setShellCounters(scheduler_.counters().late_wakeups,
                              scheduler_.counters().missed_periods);
       core_.step();
-      injectFaults();
+      if constexpr (kTestHooks) {
+        injectFaults();
+      }
       scheduler_.onCycleEnd(monotonicNowNs());
       publishCounters();
       if (scheduler_.counters().cycles == hooks_.warmup_cycles && hooks_.after_warmup) {

@@ -15,9 +15,42 @@ add_test(NAME qrecoverd_check_config_rejects_missing_file
           ${qrecoverd} --check-config ${CMAKE_CURRENT_SOURCE_DIR}/data/no_such_file.toml)
 add_test(NAME qrecoverd_rejects_unknown_arguments
   COMMAND ${expect} 2 "usage: qrecoverd" ${qrecoverd} --frobnicate)
+# --check-config loads the guard table as the daemon does at start (daemon::loadStartGuard), and
+# reads only a regular file: a FIFO or a device never blocks it.
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+add_test(NAME qrecoverd_check_config_rejects_a_mismatched_guard_table
+  COMMAND ${expect} 1 "guard_mismatch.toml: reachability.guard_table = .*computed for recovery.attitude_gain = 8, the running config has recovery.attitude_gain = 9"
+          ${qrecoverd} --check-config ${data}/guard_mismatch.toml)
+add_test(NAME qrecoverd_check_config_rejects_a_missing_guard_table
+  COMMAND ${expect} 1 "guard table .*no_such_table.qrt: cannot open: No such file or directory"
+          ${qrecoverd} --check-config ${data}/guard_missing.toml)
+add_test(NAME qrecoverd_check_config_rejects_a_file_that_is_no_guard_table
+  COMMAND ${expect} 1 "guard table /etc/passwd: (shorter than a header|not a guard table)"
+          ${qrecoverd} --check-config ${data}/guard_not_a_table.toml)
+add_test(NAME qrecoverd_check_config_needs_no_table_for_the_baseline
+  COMMAND ${expect} 0 "baseline_without_table.toml: valid"
+          ${qrecoverd} --check-config ${data}/baseline_without_table.toml)
+add_test(NAME qrecoverd_check_config_refuses_a_character_device
+  COMMAND ${expect} 1 "/dev/zero: cannot read: is a character device, not a regular file"
+          ${qrecoverd} --check-config /dev/zero)
+add_test(NAME qrecoverd_check_config_refuses_a_fifo_without_blocking
+  COMMAND ${expect} 1 "cannot read: is a FIFO, not a regular file"
+          sh -c "d=$(mktemp -d) && mkfifo $d/fifo.toml && ${qrecoverd} --check-config $d/fifo.toml; s=$?; rm -rf $d; exit $s")
+set_tests_properties(qrecoverd_check_config_refuses_a_fifo_without_blocking PROPERTIES TIMEOUT 20)
+set_tests_properties(qrecoverd_check_config_rejects_a_mismatched_guard_table
+  qrecoverd_check_config_rejects_a_missing_guard_table
+  qrecoverd_check_config_rejects_a_file_that_is_no_guard_table
+  qrecoverd_check_config_needs_no_table_for_the_baseline
+  qrecoverd_check_config_refuses_a_character_device
+  qrecoverd_check_config_refuses_a_fifo_without_blocking PROPERTIES LABELS "unit")
+
+# The flight binary has no test hooks: their options are unknown to it (qrecoverd-test-hooks).
+add_test(NAME qrecoverd_has_no_test_hooks
+  COMMAND ${expect} 2 "unknown option or bad value: --test-only-stall-at-cycle 5"
+          ${qrecoverd} --test-only-stall-at-cycle 5 --config ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml)
 set_tests_properties(qrecoverd_check_config_accepts_shipped
   qrecoverd_check_config_rejects_out_of_range qrecoverd_check_config_rejects_missing_file
-  qrecoverd_rejects_unknown_arguments PROPERTIES LABELS "unit;arm64")
+  qrecoverd_rejects_unknown_arguments qrecoverd_has_no_test_hooks PROPERTIES LABELS "unit;arm64")
 
 # Without real-time privileges (no capabilities, a 64 KiB RLIMIT_MEMLOCK and
 # RLIMIT_RTPRIO 0) the daemon says so and refuses to start, unless the

@@ -15,3 +15,4 @@ target_compile_definitions(service_systemd_test PRIVATE
   QRECOVER_BUILD_DIR="${CMAKE_BINARY_DIR}"
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>")
 add_dependencies(service_systemd_test qrecoverd qrecoverctl qrecover-emu qrecover-esc)
+qrecover_test_uses_hooks(service_systemd_test)

@@ -53,6 +53,7 @@ target_compile_definitions(daemon_vcan_test PRIVATE
   QRECOVER_ESC_PATH="$<TARGET_FILE:qrecover-esc>"
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>")
 add_dependencies(daemon_vcan_test qrecoverd qrecoverctl qrecover-emu qrecover-esc)
+qrecover_test_uses_hooks(daemon_vcan_test)
 
 # The real-time shell's loop on SocketCAN: no system call outside its
 # allow-list (seccomp), no allocation and no page fault after warm-up.
@@ -95,3 +96,4 @@ target_compile_definitions(fault_scenario_vcan_test PRIVATE
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>"
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
 add_dependencies(fault_scenario_vcan_test qrecoverd qrecoverctl qrecover-emu)
+qrecover_test_uses_hooks(fault_scenario_vcan_test)

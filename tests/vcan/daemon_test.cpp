@@ -22,6 +22,8 @@
 #include "can/dronecan/NodeStatus.hpp"
 #include "can/dronecan/RawCommand.hpp"
 #include "tests/support/BusCapture.hpp"
+#include "tests/support/DaemonBinary.hpp"
+#include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -114,7 +116,8 @@ class DaemonOnVcan : public ::testing::Test {
         << "[can]\ninterface = \"" << interface_ << "\"\n"
         << "[esc]\n# The VM's timing is poor: a status may come late.\nstatus_timeout_ms = 500\n"
         << "[command]\nsocket_path = \"" << socket_ << "\"\ngroup = \"root\"\n"
-        << "[imu]\nspi_device = \"/dev/spidev-qrd-" << getpid() << "\"\n"
+        << qrecover::testing::shippedGuardTableToml() << "[imu]\nspi_device = \"/dev/spidev-qrd-"
+        << getpid() << "\"\n"
         << "gyro_calibration_s = 0.3\n";
   }
 
@@ -135,7 +138,7 @@ class DaemonOnVcan : public ::testing::Test {
   }
 
   void startDaemon(std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv{QRECOVERD_PATH, "--config", config_};
+    std::vector<std::string> argv{qrecover::testing::daemonBinaryFor(extra), "--config", config_};
     argv.insert(argv.end(), extra.begin(), extra.end());
     daemon_ = std::make_unique<Subprocess>(argv, (dir_ / "daemon.log").string());
     ASSERT_TRUE(daemon_->waitForOutput("running on", 20s)) << daemon_->output();
@@ -167,6 +170,7 @@ class DaemonOnVcan : public ::testing::Test {
 };
 
 TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
+  QRECOVER_REQUIRE_TEST_HOOKS();
   startEmulator();
   BusCapture capture(interface_);
   // A 40 ms stall at cycle 1500 makes the missed-period accounting matter.

@@ -23,6 +23,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/DaemonBinary.hpp"
+#include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -48,6 +50,7 @@ class FaultScenarioOnVcan : public ::testing::Test {
                            << "[esc]\nstatus_timeout_ms = 500\n"
                            << "[command]\nsocket_path = \"" << socket_
                            << "\"\ngroup = \"root\"\nsetpoint_timeout_ms = 1000\n"
+                           << qrecover::testing::shippedGuardTableToml()
                            << "[imu]\nspi_device = \"/dev/spidev-qft-" << getpid() << "\"\n"
                            << "gyro_calibration_s = 0.3\n";
   }
@@ -72,7 +75,8 @@ class FaultScenarioOnVcan : public ::testing::Test {
                                  "--hold", "25", "--duration", "120"},
         (dir_ / "emu.log").string());
     ASSERT_TRUE(emulator_->waitForOutput("ready on", 30s)) << emulator_->output();
-    std::vector<std::string> daemon_argv{QRECOVERD_PATH, "--config", config_};
+    std::vector<std::string> daemon_argv{qrecover::testing::daemonBinaryFor(daemon_args),
+                                         "--config", config_};
     daemon_argv.insert(daemon_argv.end(), daemon_args.begin(), daemon_args.end());
     daemon_ = std::make_unique<Subprocess>(daemon_argv, (dir_ / "daemon.log").string());
     ASSERT_TRUE(daemon_->waitForOutput("running on", 30s)) << daemon_->output();
@@ -233,6 +237,7 @@ TEST_F(FaultScenarioOnVcan, AFloodThatFillsTheInterfacesQueueMakesTheDaemonDropA
 }
 
 TEST_F(FaultScenarioOnVcan, TheRealLoopStalledByItsFlagReportsItsMissedPeriods) {
+  QRECOVER_REQUIRE_TEST_HOOKS();
   // The script is the in-process one; here the daemon's own flag stalls its loop 100 ms in cycle
   // 8000 (after the arming: the VM makes a few hundred cycles a second).
   const std::string record = (dir_ / "cycles.csv").string();
