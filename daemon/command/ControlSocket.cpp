@@ -92,14 +92,16 @@ std::optional<gid_t> lookUpGroup(const std::string& name) {
   }
 }
 
-// Gives the file to the group (0660) or, failing that, keeps it to its owner (0600).
+// Gives the file to the group (0660) or, failing that, keeps it to its owner (0600). A socket
+// made under the group (the unit's Group=) has it already and is not chowned: the unit denies
+// the privileged system calls (@privileged), chown among them.
 std::optional<gid_t> restrictAccess(const std::string& path, const std::string& group_name,
                                     const WarnFn& warn) {
   std::optional<gid_t> group = lookUpGroup(group_name);
   const std::string fallback = "; falling back to mode 0600 (root and qrecoverd's own user only)";
   if (!group) {
     warn("command socket " + path + ": group '" + group_name + "' does not exist" + fallback);
-  } else if (::chown(path.c_str(), static_cast<uid_t>(-1), *group) != 0) {
+  } else if (*group != ::getegid() && ::chown(path.c_str(), static_cast<uid_t>(-1), *group) != 0) {
     warn("command socket " + path + ": cannot give it to group '" + group_name +
          "': " + std::strerror(errno) + fallback);
     group.reset();

@@ -29,6 +29,7 @@
 #include "can/dronecan/RawCommand.hpp"
 #include "tests/support/BusCapture.hpp"
 #include "tests/support/CsvTable.hpp"
+#include "tests/support/DaemonBinary.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -57,6 +58,11 @@ constexpr const char* kDropIn = "/etc/systemd/system/qrecoverd.service.d/50-test
 // start, so that no daemon-reload happens while a daemon runs (one that did kept a stalled
 // daemon's watchdog from firing in an earlier version of this test).
 constexpr const char* kTestArgs = "/run/qrecover-test-args.env";
+#ifndef QRECOVERD_TEST_HOOKS_PATH
+#define QRECOVERD_TEST_HOOKS_PATH "" /* QRECOVER_REQUIRE_TEST_HOOKS() in SetUp skips every test */
+#endif
+// Where the test puts qrecoverd-test-hooks in the VM's throw-away overlay.
+constexpr const char* kTestHooksDaemon = "/usr/local/libexec/qrecoverd-test-hooks";
 
 RunResult sh(const std::string& command, std::chrono::milliseconds timeout = 60s) {
   return runProgram({"/bin/sh", "-c", command}, timeout);
@@ -156,7 +162,7 @@ void expectEscsStoppedOnTheirTimeout(const std::string& trace_path, std::int64_t
 class ServiceUnderSystemd : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!underSystemdInVm()) {
+    if (!underSystemdInVm() || std::string(QRECOVERD_TEST_HOOKS_PATH).empty()) {
       return;
     }
     // Once per boot: the package's files in place, the user, the vehicle's bus, the test's
@@ -166,7 +172,17 @@ class ServiceUnderSystemd : public ::testing::Test {
     }
     const RunResult install = sh("cmake --install " QRECOVER_BUILD_DIR " --prefix /usr");
     ASSERT_EQ(install.status, 0) << install.output;
+    // The unit runs qrecoverd-test-hooks, so that a test can stall its loop or widen its resume
+    // window (QRECOVER_TEST_ARGS); /usr/bin/qrecoverd has no such options.
+    const RunResult hooks =
+        sh("install -D -m 755 " QRECOVERD_TEST_HOOKS_PATH " " + std::string(kTestHooksDaemon));
+    ASSERT_EQ(hooks.status, 0) << hooks.output;
     ASSERT_EQ(sh("systemd-sysusers").status, 0);
+    // The package's udev rules apply at boot; here they arrived after it.
+    const RunResult udev =
+        sh("udevadm control --reload && udevadm trigger --settle "
+           "/sys/devices/virtual/misc/cpu_dma_latency");
+    ASSERT_EQ(udev.status, 0) << udev.output;
     {
       std::ofstream config("/etc/qrecover/qrecoverd.toml");
       config << "# The test VM: generous timeouts (its timing is poor).\n"
@@ -178,7 +194,8 @@ class ServiceUnderSystemd : public ::testing::Test {
     // The emulator's device is a CUSE one (its own major), not the vehicle's spidev.
     std::ofstream(kDropIn) << "[Service]\nDeviceAllow=" << kSpidev << " rw\n"
                            << "EnvironmentFile=-" << kTestArgs << "\nExecStart=\n"
-                           << "ExecStart=/usr/bin/qrecoverd --config /etc/qrecover/qrecoverd.toml"
+                           << "ExecStart=" << kTestHooksDaemon
+                           << " --config /etc/qrecover/qrecoverd.toml"
                            << " $QRECOVER_TEST_ARGS\n";
     ASSERT_EQ(sh("systemctl daemon-reload").status, 0);
     std::ofstream("/run/qrecover-service-test-installed") << "1\n";
@@ -194,6 +211,7 @@ class ServiceUnderSystemd : public ::testing::Test {
   }
 
   void SetUp() override {
+    QRECOVER_REQUIRE_TEST_HOOKS();
     if (!underSystemdInVm()) {
       GTEST_SKIP() << "needs systemd as PID 1, vcan and CUSE: run in tools/vm-run --systemd";
     }
@@ -349,6 +367,12 @@ TEST_F(ServiceUnderSystemd, ActiveOnlyOnceTheImuAndEveryEscReportAndStopEndsWith
   // The loop runs SCHED_FIFO all the same (its thread at loop.priority 80).
   const RunResult policy = sh("ps -L -o cls=,rtprio= -p " + pid + " | grep -c '^ *FF *80'");
   EXPECT_EQ(trimmed(policy.output), "1") << sh("ps -L -o tid,cls,rtprio,comm -p " + pid).output;
+  // Under the unit's device policy and system-call filter it holds the CPU wake-up latency
+  // (udev gave the device to its group) and gave its socket the group without a chown.
+  const std::string journal = journalOf(pid);
+  EXPECT_EQ(journal.find("cpu_dma_latency"), std::string::npos) << journal;
+  EXPECT_EQ(journal.find("command socket"), std::string::npos) << journal;
+  EXPECT_EQ(trimmed(sh(std::string("stat -c '%G %a' ") + kSocket).output), "qrecover 660");
 
   // `systemctl stop` while armed: zero commands, then DISARMED, then silence.
   BusCapture capture("can0");
