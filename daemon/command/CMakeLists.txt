@@ -6,6 +6,7 @@ add_library(qrecover_command STATIC
   CommandReplies.cpp
   CommandServer.cpp
   ControlSocket.cpp
+  LineAssembler.cpp
   PeerAccess.cpp
   StatusBoard.cpp)
 qrecover_target_defaults(qrecover_command)

@@ -177,40 +177,25 @@ void CommandServer::serviceClient(Client& client) {
   }
   if (got == 0) {
     // End of file: a last request without its '\n' (`printf status | socat ...`) still counts.
-    if (!client.discarding && !client.input.empty()) {
-      reply(client, dispatcher_.handle(client.input));
+    if (const std::optional<Line> last = client.lines.finish()) {
+      reply(client, dispatcher_.handle(last->text));
     }
     client.closing = true;
     return;
   }
-  client.input.append(buffer.data(), static_cast<std::size_t>(got));
+  client.lines.append(std::string_view(buffer.data(), static_cast<std::size_t>(got)));
   handleLines(client);
 }
 
 void CommandServer::handleLines(Client& client) {
-  std::size_t start = 0;
-  for (std::size_t newline = client.input.find('\n'); newline != std::string::npos;
-       newline = client.input.find('\n', start)) {
-    if (client.discarding) {
-      client.discarding = false;  // the tail of an over-long line, already answered
-    } else {
-      reply(client,
-            dispatcher_.handle(std::string_view(client.input).substr(start, newline - start)));
-    }
-    start = newline + 1;
-    if (client.closing) {
+  // An over-long line comes as its first bytes, and the parser's own length check words the
+  // error.
+  while (!client.closing) {
+    const std::optional<Line> line = client.lines.next();
+    if (!line) {
       return;
     }
-  }
-  client.input.erase(0, start);
-  if (client.discarding) {
-    client.input.clear();
-  } else if (client.input.size() > kMaxLineLength) {
-    // Answer an over-long line as soon as it is known to be one, and bound the buffer: the
-    // parser's own length check words the error.
-    reply(client, dispatcher_.handle(client.input));
-    client.input.clear();
-    client.discarding = true;
+    reply(client, dispatcher_.handle(line->text));
   }
 }
 

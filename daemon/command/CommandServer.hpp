@@ -26,6 +26,7 @@
 #include "config/Config.hpp"
 #include "daemon/command/CommandDispatcher.hpp"
 #include "daemon/command/ControlSocket.hpp"
+#include "daemon/command/LineAssembler.hpp"
 #include "daemon/command/PeerAccess.hpp"
 
 namespace qrecover::daemon {
@@ -66,8 +67,7 @@ class CommandServer {
  private:
   struct Client {
     Fd fd;
-    std::string input;        ///< bytes of the line being received
-    bool discarding = false;  ///< inside an over-long line, dropping up to its '\n'
+    LineAssembler lines;
     bool closing = false;
   };
 

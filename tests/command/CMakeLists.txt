@@ -1,6 +1,6 @@
 # Tests of the command socket (daemon/command/) and of qrecoverctl.
 qrecover_add_gtest(command_protocol_test
-  SOURCES CommandProtocolTest.cpp
+  SOURCES CommandProtocolTest.cpp LineAssemblerTest.cpp
   LIBS qrecover_command
   LABELS unit)
 

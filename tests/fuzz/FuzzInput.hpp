@@ -1,6 +1,7 @@
 #pragma once
 // Reads a fuzzer's byte string as a stream of small values (what FuzzedDataProvider does, cut
 // down to what the targets here need): once the bytes run out every read returns zero.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -14,6 +15,11 @@ class FuzzInput {
   [[nodiscard]] bool empty() const noexcept { return at_ >= bytes_.size(); }
 
   std::uint8_t byte() noexcept { return empty() ? 0 : bytes_[at_++]; }
+
+  /// The bytes not read yet.
+  [[nodiscard]] std::span<const std::uint8_t> rest() const noexcept {
+    return bytes_.subspan(std::min(at_, bytes_.size()));
+  }
 
   template <typename T>
   T value() noexcept {
