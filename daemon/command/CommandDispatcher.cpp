@@ -1,5 +1,7 @@
 #include "daemon/command/CommandDispatcher.hpp"
 
+#include "daemon/core/LoopCore.hpp"
+
 namespace qrecover::daemon {
 namespace {
 
@@ -26,24 +28,27 @@ CommandKind commandKind(RequestKind kind) {
   return CommandKind::kDisarm;
 }
 
+static_assert(DispatcherSettings{}.queue_budget == LoopCore::kMaxCommandsPerCycle,
+              "a kill must be at most one loop cycle behind the commands queued before it");
+
 }  // namespace
 
 CommandDispatcher::CommandDispatcher(rt::SpscRing<Command>& to_loop, StatusBoard& board,
                                      DispatcherSettings settings)
     : to_loop_(to_loop), board_(board), settings_(settings) {}
 
-std::string CommandDispatcher::handle(std::string_view line) {
+Dispatched CommandDispatcher::dispatch(std::string_view line) {
   bump(counters_.requests);
   ParseResult parsed = parseRequest(line);
   if (!parsed.request) {
     bump(counters_.bad_requests);
-    return "error " + parsed.error;
+    return {"error " + parsed.error, std::nullopt};
   }
   switch (parsed.request->kind) {
     case RequestKind::kStatus:
-      return status();
+      return {status(), std::nullopt};
     case RequestKind::kSetpoint:
-      return setpoint(*parsed.request);
+      return {setpoint(*parsed.request), std::nullopt};
     case RequestKind::kArm:
     case RequestKind::kDisarm:
     case RequestKind::kKill:
@@ -67,25 +72,36 @@ std::string CommandDispatcher::status() const {
   return formatStatus(view);
 }
 
-std::string CommandDispatcher::command(const Request& request) {
+bool CommandDispatcher::admits(CommandKind kind) const {
+  return kind == CommandKind::kKill || to_loop_.producerFill() < settings_.queue_budget;
+}
+
+Dispatched CommandDispatcher::command(const Request& request) {
   Command cmd;
   cmd.kind = commandKind(request.kind);
   cmd.request_id = nextRequestId();
-  if (!to_loop_.tryPush(cmd)) {
+  if (!admits(cmd.kind) || !to_loop_.tryPush(cmd)) {
     bump(counters_.busy);
-    return "error busy";
+    return {"error busy", std::nullopt};
   }
-  const std::optional<EventRecord> reply =
-      board_.waitReply(cmd.request_id, settings_.reply_timeout);
+  return {"", PendingCommand{request.kind, cmd.request_id}};
+}
+
+std::optional<std::string> CommandDispatcher::collect(const PendingCommand& pending) {
+  const std::optional<EventRecord> reply = board_.takeReply(pending.request_id);
   if (!reply) {
-    bump(counters_.timeouts);
-    return "error timeout";
+    return std::nullopt;
   }
   if (reply->kind == EventKind::kCommandRefused) {
     bump(counters_.refused);
   }
   const std::optional<StatusBoard::Latest> latest = board_.latest();
-  return formatCommandReply(request.kind, *reply, latest ? latest->cycle.esc_stale_mask : 0);
+  return formatCommandReply(pending.kind, *reply, latest ? latest->cycle.esc_stale_mask : 0);
+}
+
+std::string CommandDispatcher::timedOut() {
+  bump(counters_.timeouts);
+  return "error timeout";
 }
 
 std::string CommandDispatcher::setpoint(const Request& request) {
@@ -94,7 +110,7 @@ std::string CommandDispatcher::setpoint(const Request& request) {
   cmd.request_id = nextRequestId();
   cmd.attitude_wxyz = request.attitude_wxyz;
   cmd.collective_thrust = request.collective_thrust;
-  if (!to_loop_.tryPush(cmd)) {
+  if (!admits(cmd.kind) || !to_loop_.tryPush(cmd)) {
     bump(counters_.busy);
     return "error busy";
   }

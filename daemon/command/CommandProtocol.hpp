@@ -31,16 +31,20 @@
 // arm/disarm/kill wait for the loop's reply event (kCommandAccepted or kCommandRefused with the
 // request's id); without one in time the reply is `error timeout`.
 // A setpoint's `ok` only means "queued to the loop": the stream is not answered by the loop, so
-// a client may pipeline setpoints and read the acks as they come (faster than the loop takes
-// them, about 16 per cycle, gives `error busy`). W X Y Z is the attitude
+// a client may pipeline setpoints and read the acks as they come (more than the loop takes in
+// one cycle, 16, waiting in the queue gives `error busy`). W X Y Z is the attitude
 // quaternion (world from body), THRUST the collective thrust fraction in [0, 1]. The numbers are
 // decimal (`-0.25`, `1e-3`); nan/inf are refused. A quaternion within kQuaternionNormTolerance
 // of unit norm is normalised; one further off is refused (a client bug, not rounding).
 //
-// Errors that the server, not the parser, produces: `error busy` (the ring to the loop is
-// full), `error timeout`, `error permission denied` (then the connection is closed), `error
-// too many clients` (ditto). A client that stops reading its replies until they no longer fit
-// its socket buffer is disconnected: the server never blocks on one client.
+// Errors that the server, not the parser, produces: `error busy` (one loop cycle's worth of
+// commands is queued already; never for kill, which has the rest of the ring), `error timeout`,
+// `error permission denied` (then the connection is closed), `error too many clients` (ditto).
+// Lines that answer no request, each followed by the end of the connection: `error closed:
+// idle, and a new connection needed the slot`, `error closed: idle too long`. A client that
+// stops reading its replies until they no longer fit its socket buffer is disconnected: the
+// server never blocks on one client. Requests are read one at a time: the next line of a client
+// only once its arm, disarm or kill has been answered.
 //
 // Everything here is a pure function of its arguments: the parser will be fuzzed.
 #include <array>

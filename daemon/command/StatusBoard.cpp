@@ -23,15 +23,16 @@ void StatusBoard::update(const Record& record) {
   if (!is_reply || event.request_id == 0) {
     return;
   }
-  {
-    const std::lock_guard lock(mutex_);
-    if (replies_.size() == reply_capacity_) {
-      replies_.pop_front();
-      ++replies_dropped_;
-    }
-    replies_.push_back(event);
+  const std::lock_guard lock(mutex_);
+  if (replies_.size() == reply_capacity_) {
+    replies_.pop_front();
+    ++replies_dropped_;
   }
-  reply_arrived_.notify_all();
+  replies_.push_back(event);
+  // Under the lock, so that setReplyListener() can promise the old listener has finished.
+  if (reply_listener_) {
+    reply_listener_();
+  }
 }
 
 std::optional<StatusBoard::Latest> StatusBoard::latest() const {
@@ -39,23 +40,22 @@ std::optional<StatusBoard::Latest> StatusBoard::latest() const {
   return latest_;
 }
 
-std::optional<EventRecord> StatusBoard::waitReply(std::uint32_t request_id,
-                                                  std::chrono::milliseconds timeout) {
-  const auto matches = [request_id](const EventRecord& e) { return e.request_id == request_id; };
-  std::unique_lock lock(mutex_);
-  auto found = replies_.end();
-  // The deadline is absolute so that wake-ups for other requests do not extend the wait.
-  const bool arrived =
-      reply_arrived_.wait_until(lock, std::chrono::steady_clock::now() + timeout, [&] {
-        found = std::find_if(replies_.begin(), replies_.end(), matches);
-        return found != replies_.end();
-      });
-  if (!arrived) {
+std::optional<EventRecord> StatusBoard::takeReply(std::uint32_t request_id) {
+  const std::lock_guard lock(mutex_);
+  const auto found = std::find_if(replies_.begin(), replies_.end(), [request_id](const auto& e) {
+    return e.request_id == request_id;
+  });
+  if (found == replies_.end()) {
     return std::nullopt;
   }
   const EventRecord reply = *found;
   replies_.erase(found);
   return reply;
+}
+
+void StatusBoard::setReplyListener(std::function<void()> listener) {
+  const std::lock_guard lock(mutex_);
+  reply_listener_ = std::move(listener);
 }
 
 std::uint64_t StatusBoard::repliesDropped() const {

@@ -1,15 +1,17 @@
 #pragma once
 // Where the command socket learns what the loop did: the telemetry thread hands every record it
 // drains from the loop's output ring to update(); the command server reads the latest cycle for
-// `status` and waits here for the reply event to each arm/disarm/kill it queued.
+// `status` and takes here the reply event to each arm/disarm/kill it queued, when its listener
+// says one came (the server never waits on the board, so that one client's reply cannot hold up
+// the others).
 //
-// A mutex and a condition variable are fine: both sides run at normal priority, and the loop
-// itself never touches the board.
+// A mutex is fine: both sides run at normal priority, and the loop itself never touches the
+// board.
 #include <chrono>
-#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <mutex>
 #include <optional>
 
@@ -36,9 +38,13 @@ class StatusBoard {
   /// The latest cycle record; empty before the first.
   std::optional<Latest> latest() const;
 
-  /// The reply to `request_id`, consumed; empty if none came within `timeout`. A reply that
-  /// arrived before the call is found too.
-  std::optional<EventRecord> waitReply(std::uint32_t request_id, std::chrono::milliseconds timeout);
+  /// The reply to `request_id`, consumed; empty if it has not come (yet).
+  std::optional<EventRecord> takeReply(std::uint32_t request_id);
+
+  /// Called on the updating thread after each reply is kept; empty: nobody. Once this returns,
+  /// the previous listener is no longer running and will not be called again. It must not call
+  /// the board.
+  void setReplyListener(std::function<void()> listener);
 
   /// Replies discarded because reply_capacity was exceeded.
   std::uint64_t repliesDropped() const;
@@ -46,7 +52,7 @@ class StatusBoard {
  private:
   const std::size_t reply_capacity_;
   mutable std::mutex mutex_;
-  std::condition_variable reply_arrived_;
+  std::function<void()> reply_listener_;
   std::optional<Latest> latest_;
   std::deque<EventRecord> replies_;
   std::uint64_t replies_dropped_ = 0;

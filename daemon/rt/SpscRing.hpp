@@ -88,6 +88,14 @@ class SpscRing {
 
   std::size_t capacity() const noexcept { return mask_ + 1; }
 
+  // Producer only. The records in the ring as the producer sees it: never fewer than there
+  // are (the consumer may have taken some since), so that a producer can keep room for what
+  // must get through. Touches the consumer's line, unlike tryPush() on most calls.
+  std::size_t producerFill() const noexcept {
+    return producer_.head.load(std::memory_order_relaxed) -
+           consumer_.tail.load(std::memory_order_acquire);
+  }
+
   // Records dropped by tryPush() because the ring was full. Any thread may
   // read it; the value is exact once the producer has stopped and that stop
   // has been synchronised with (join, or an acquire of a "done" flag).

@@ -14,8 +14,9 @@ qrecover_add_gtest(status_board_test
 # End to end: the server on a socket in a temp dir, a fake loop behind its ring, qrecoverctl
 # run as a subprocess, and clients forked as `nobody` for the permission checks.
 qrecover_add_gtest(command_server_test
-  SOURCES CommandServerTest.cpp QrecoverctlTest.cpp CommandAccessTest.cpp CommandTestSupport.cpp
-  LIBS qrecover_command
+  SOURCES CommandServerTest.cpp QrecoverctlTest.cpp CommandAccessTest.cpp KillPriorityTest.cpp
+          CommandTestSupport.cpp
+  LIBS qrecover_command qrecover_loop_core
   LABELS unit tsan)
 target_compile_definitions(command_server_test PRIVATE
   QRECOVERCTL_PATH="$<TARGET_FILE:qrecoverctl>")

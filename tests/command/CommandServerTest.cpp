@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "daemon/core/LoopCore.hpp"
 #include "tests/command/ServerFixture.hpp"
 
 namespace qrecover::daemon::testing {
@@ -177,19 +178,52 @@ TEST_F(CommandServerTest, ServesSeveralClientsAtOnce) {
   EXPECT_EQ(server->stats().connections, 3U);
 }
 
-TEST_F(CommandServerTest, TurnsAwayClientsBeyondTheLimit) {
+TEST_F(CommandServerTest, GivesTheSlotOfTheClientIdleLongestToANewConnection) {
   loop.start();
   startServer(commandConfig(), CommandServerOptions{.max_clients = 2, .warn = {}});
   RawClient a(socket);
-  RawClient b(socket);
-  a.send("status\n");  // both surely accepted before the third connects
-  b.send("status\n");
+  a.send("status\n");  // surely accepted before b, and so idle longer
   ASSERT_TRUE(a.readLine().has_value());
+  RawClient b(socket);
+  b.send("status\n");
   ASSERT_TRUE(b.readLine().has_value());
+  RawClient c(socket);
+  c.send("kill\n");
+  EXPECT_EQ(c.readLine(), "ok killed");
+  EXPECT_EQ(a.readLine(), "error closed: idle, and a new connection needed the slot");
+  EXPECT_EQ(a.readLine(), std::nullopt);
+  b.send("status\n");
+  EXPECT_TRUE(startsWith(b.readLine().value_or(""), "ok state=killed"));
+  EXPECT_EQ(server->stats().evicted_idle, 1U);
+  EXPECT_EQ(server->stats().rejected_too_many, 0U);
+}
+
+TEST_F(CommandServerTest, TurnsAwayANewClientOnlyWhenEveryClientHasARequestInFlight) {
+  loop.setAnswering(false);
+  loop.start();
+  startServer(
+      commandConfig(),
+      CommandServerOptions{.reply_timeout = milliseconds(3000), .max_clients = 2, .warn = {}});
+  RawClient a(socket);
+  RawClient b(socket);
+  a.send("arm\n");
+  b.send("arm\n");
+  ASSERT_TRUE(loop.waitForCommands(2, milliseconds(2000)));
   RawClient c(socket);
   EXPECT_EQ(c.readLine(), "error too many clients");
   EXPECT_EQ(c.readLine(), std::nullopt);
   EXPECT_EQ(server->stats().rejected_too_many, 1U);
+  EXPECT_EQ(server->stats().evicted_idle, 0U);
+}
+
+TEST_F(CommandServerTest, ClosesAClientIdleForTheIdleTimeout) {
+  loop.start();
+  startServer(commandConfig(), CommandServerOptions{.idle_timeout = milliseconds(50), .warn = {}});
+  RawClient idle(socket);
+  idle.send("sta");  // half a request is not activity enough to keep the slot forever
+  EXPECT_EQ(idle.readLine(), "error closed: idle too long");
+  EXPECT_EQ(idle.readLine(), std::nullopt);
+  EXPECT_EQ(server->stats().closed_idle, 1U);
 }
 
 TEST_F(CommandServerTest, GivesEveryCommandAFreshRequestId) {
@@ -231,25 +265,27 @@ TEST_F(CommandServerTest, ShowsTheSetpointStreamInTheStatus) {
   EXPECT_EQ(status.find("setpoint_age_ms=-"), std::string::npos) << status;
 }
 
-TEST_F(CommandServerTest, ReportsBusyWhenTheRingToTheLoopIsFull) {
+TEST_F(CommandServerTest, KeepsRoomInTheRingForKill) {
   startServer();  // no loop: nothing drains the ring
   RawClient client(socket);
+  const std::size_t budget = LoopCore::kMaxCommandsPerCycle;
   std::string burst;
-  for (std::size_t i = 0; i <= ring.capacity(); ++i) {
+  for (std::size_t i = 0; i <= budget; ++i) {
     burst += "setpoint 1 0 0 0 0.5\n";
   }
   client.send(burst);
-  for (std::size_t i = 0; i < ring.capacity(); ++i) {
+  for (std::size_t i = 0; i < budget; ++i) {
     ASSERT_EQ(client.readLine(), "ok") << "setpoint " << i;
   }
+  EXPECT_EQ(client.readLine(), "error busy") << "one loop cycle's worth is queued already";
+  client.send("arm\n");
   EXPECT_EQ(client.readLine(), "error busy");
   client.send("kill\n");
-  EXPECT_EQ(client.readLine(), "error busy");
-  EXPECT_EQ(server->stats().requests.busy, 2U);
-  loop.start();  // drains the ring: commands get through again
-  ASSERT_TRUE(loop.waitForCommands(ring.capacity(), milliseconds(2000)));
-  client.send("kill\n");
+  loop.start();  // drains the ring: the kill, queued behind the setpoints, is answered
   EXPECT_EQ(client.readLine(), "ok killed");
+  EXPECT_EQ(server->stats().requests.busy, 2U);
+  ASSERT_TRUE(loop.waitForCommands(budget + 1, milliseconds(2000)));
+  EXPECT_EQ(loop.received().back().kind, CommandKind::kKill);
 }
 
 TEST_F(CommandServerTest, TimesOutWhenTheLoopDoesNotAnswer) {

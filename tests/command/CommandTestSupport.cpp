@@ -13,10 +13,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+
+#include "daemon/core/LoopCore.hpp"
 
 namespace qrecover::daemon::testing {
 namespace {
@@ -102,6 +105,11 @@ void FakeLoop::start(bool publish_first_cycle) {
   thread_ = std::thread([this] { run(); });
 }
 
+void FakeLoop::startPeriodic(std::chrono::milliseconds period) {
+  publishCycle();
+  thread_ = std::thread([this, period] { runPeriodic(period); });
+}
+
 void FakeLoop::stop() {
   stop_.store(true);
   if (thread_.joinable()) {
@@ -115,17 +123,31 @@ std::vector<Command> FakeLoop::received() const {
 }
 
 bool FakeLoop::waitForCommands(std::size_t count, std::chrono::milliseconds timeout) const {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    {
-      const std::lock_guard lock(mutex_);
-      if (received_.size() >= count) {
-        return true;
+  return waitUntil([&] { return received().size() >= count; }, timeout);
+}
+
+std::optional<std::uint64_t> FakeLoop::killedInCycle() const {
+  const std::lock_guard lock(mutex_);
+  return killed_in_cycle_;
+}
+
+void FakeLoop::runPeriodic(std::chrono::milliseconds period) {
+  auto deadline = std::chrono::steady_clock::now();
+  while (!stop_.load()) {
+    deadline += period;
+    std::this_thread::sleep_until(deadline);
+    const std::uint64_t cycle = cycles_.load() + 1;
+    Command command;
+    for (std::size_t taken = 0; taken < LoopCore::kMaxCommandsPerCycle && ring_.tryPop(command);
+         ++taken) {
+      handle(command);
+      if (state_ == VehicleState::kKilled) {
+        const std::lock_guard lock(mutex_);
+        killed_in_cycle_ = killed_in_cycle_.value_or(cycle);
       }
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    cycles_.store(cycle);
   }
-  return false;
 }
 
 void FakeLoop::run() {
@@ -252,6 +274,72 @@ std::optional<std::string> RawClient::readLine(std::chrono::milliseconds timeout
   }
 }
 
+Pipeliner::Pipeliner(const std::filesystem::path& socket) {
+  const sockaddr_un address = addressOf(socket);
+  fd_.reset(::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0));
+  if (!fd_ || (::connect(fd_.get(), generic(address), sizeof(address)) != 0 && errno != EAGAIN)) {
+    ADD_FAILURE() << "cannot connect to " << socket << ": " << std::strerror(errno);
+    return;
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+Pipeliner::~Pipeliner() {
+  stop_.store(true);
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+}
+
+std::string Pipeliner::firstReply() const {
+  const std::lock_guard lock(mutex_);
+  return first_reply_;
+}
+
+void Pipeliner::run() {
+  std::string requests;
+  for (int i = 0; i < 256; ++i) {
+    requests += "arm\n";
+  }
+  std::string first;
+  std::array<char, 4096> buffer{};
+  while (!stop_.load()) {
+    pollfd pfd{fd_.get(), POLLIN | POLLOUT, 0};
+    if (::poll(&pfd, 1, 10) <= 0) {
+      continue;
+    }
+    if ((pfd.revents & POLLOUT) != 0) {
+      ::send(fd_.get(), requests.data(), requests.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+    }
+    if ((pfd.revents & (POLLIN | POLLHUP)) != 0) {
+      const ssize_t got = ::read(fd_.get(), buffer.data(), buffer.size());
+      if (got <= 0) {
+        return;  // closed by the server
+      }
+      const std::string_view text(buffer.data(), static_cast<std::size_t>(got));
+      replies_.fetch_add(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')));
+      const std::lock_guard lock(mutex_);
+      if (first_reply_.empty()) {
+        first += text;
+        if (const std::size_t newline = first.find('\n'); newline != std::string::npos) {
+          first_reply_ = first.substr(0, newline);
+        }
+      }
+    }
+  }
+}
+
+bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      return done();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
 std::string requestLine(const std::filesystem::path& socket, const std::string& line) {
   RawClient client(socket);
   if (!client.connected()) {
@@ -311,7 +399,7 @@ ProcessResult runCtl(const std::vector<std::string>& args, const std::string& in
 }
 
 std::string requestAs(const std::filesystem::path& socket, uid_t uid, gid_t gid,
-                      const std::string& request) {
+                      const std::string& request, const std::vector<gid_t>& groups) {
   const sockaddr_un address = addressOf(socket);
   std::array<int, 2> result{};
   if (::pipe2(result.data(), O_CLOEXEC) != 0) {
@@ -321,7 +409,8 @@ std::string requestAs(const std::filesystem::path& socket, uid_t uid, gid_t gid,
   if (pid == 0) {
     // Only async-signal-safe calls from here: the parent has other threads.
     const int out = result[1];
-    if (::setgroups(0, nullptr) != 0 || ::setgid(gid) != 0 || ::setuid(uid) != 0) {
+    if (::setgroups(groups.size(), groups.data()) != 0 || ::setgid(gid) != 0 ||
+        ::setuid(uid) != 0) {
       writeErrno(out, "setuid failed: errno ", errno);
       ::_exit(1);
     }

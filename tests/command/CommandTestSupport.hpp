@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -47,6 +48,9 @@ class FakeLoop {
 
   /// Publishes a first cycle record (unless told not to) and starts popping.
   void start(bool publish_first_cycle = true);
+  /// Runs as LoopCore does: one cycle every `period`, taking at most kMaxCommandsPerCycle
+  /// commands from the ring in each, so that tests can count cycles instead of time.
+  void startPeriodic(std::chrono::milliseconds period);
   void stop();
 
   void setEscStaleMask(std::uint8_t mask) { stale_mask_.store(mask); }
@@ -54,11 +58,15 @@ class FakeLoop {
   void setAnswering(bool answering) { answering_.store(answering); }
 
   std::vector<Command> received() const;
+  /// Periodic only: the cycles completed so far, and the cycle that carried out the first kill.
+  std::uint64_t cycles() const { return cycles_.load(); }
+  std::optional<std::uint64_t> killedInCycle() const;
   /// Waits until `count` commands have been popped; false on timeout.
   bool waitForCommands(std::size_t count, std::chrono::milliseconds timeout) const;
 
  private:
   void run();
+  void runPeriodic(std::chrono::milliseconds period);
   void handle(const Command& command);
   void publishCycle();
 
@@ -67,6 +75,7 @@ class FakeLoop {
   std::atomic<std::uint8_t> stale_mask_{0};
   std::atomic<bool> answering_{true};
   std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> cycles_{0};
   std::thread thread_;
   // Only the loop thread touches the state and the cycle counter.
   VehicleState state_ = VehicleState::kDisarmed;
@@ -74,6 +83,7 @@ class FakeLoop {
   std::optional<Command> last_setpoint_;
   mutable std::mutex mutex_;
   std::vector<Command> received_;
+  std::optional<std::uint64_t> killed_in_cycle_;
 };
 
 /// A plain client of the socket, speaking raw bytes.
@@ -93,6 +103,33 @@ class RawClient {
   std::string input_;
 };
 
+/// A client that writes `arm` lines as fast as the socket takes them, and reads its replies so
+/// that it is never dropped as a slow reader, on a thread of its own until destroyed.
+class Pipeliner {
+ public:
+  explicit Pipeliner(const std::filesystem::path& socket);
+  ~Pipeliner();
+  Pipeliner(const Pipeliner&) = delete;
+  Pipeliner& operator=(const Pipeliner&) = delete;
+
+  std::size_t replies() const { return replies_.load(); }
+  /// The first reply line, or empty before it.
+  std::string firstReply() const;
+
+ private:
+  void run();
+
+  Fd fd_;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::size_t> replies_{0};
+  mutable std::mutex mutex_;
+  std::string first_reply_;
+  std::thread thread_;
+};
+
+/// Polls `done` every millisecond until it holds or `timeout` passes; its last value.
+bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout);
+
 /// One request, one reply, on a connection of its own.
 std::string requestLine(const std::filesystem::path& socket, const std::string& line);
 
@@ -108,11 +145,11 @@ ProcessResult runProcess(const std::vector<std::string>& argv, const std::string
 /// qrecoverctl (built with the tests) with `args`.
 ProcessResult runCtl(const std::vector<std::string>& args, const std::string& input = "");
 
-/// In a forked child with uid `uid`, gid `gid` and no supplementary groups: connects to
-/// `socket`, sends `request`, half-closes and returns everything read up to end of file, or
-/// "connect failed: errno N". Requires root.
+/// In a forked child with uid `uid`, gid `gid` and the supplementary groups `groups` (none by
+/// default): connects to `socket`, sends `request`, half-closes and returns everything read up
+/// to end of file, or "connect failed: errno N". Requires root.
 std::string requestAs(const std::filesystem::path& socket, uid_t uid, gid_t gid,
-                      const std::string& request);
+                      const std::string& request, const std::vector<gid_t>& groups = {});
 
 /// The uid and primary gid of the user `nobody` (65534 if the database has none).
 uid_t nobodyUid();

@@ -152,7 +152,9 @@ TEST_F(Qrecoverctl, ReportsBusyWithExit1) {
       ctl({"setpoint", "--thrust", "0.5", "--rate", "1000", "--duration", "0.1"});
   EXPECT_EQ(stream.exit_code, 1);
   EXPECT_EQ(stream.err, "qrecoverctl: setpoint: qrecoverd says: busy\n");
-  EXPECT_EQ(ctl({"kill"}).err, "qrecoverctl: kill: qrecoverd says: busy\n");
+  EXPECT_EQ(ctl({"arm"}).err, "qrecoverctl: arm: qrecoverd says: busy\n");
+  // Kill has the room that the setpoints may not take: queued, it waits for the loop.
+  EXPECT_EQ(ctl({"kill"}).err, "qrecoverctl: kill: qrecoverd says: timeout\n");
 }
 
 TEST_F(Qrecoverctl, ReportsAnUnreachableDaemonWithExit3) {

@@ -1,7 +1,8 @@
-// The StatusBoard: the latest cycle, and replies found by request id, before or after the wait
-// starts, or not at all within the timeout.
+// The StatusBoard: the latest cycle, replies taken by request id, and the listener told of each
+// reply as it comes.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -9,8 +10,6 @@
 
 namespace qrecover::daemon {
 namespace {
-
-using std::chrono::milliseconds;
 
 Record reply(std::uint32_t id, EventKind kind = EventKind::kCommandAccepted) {
   return Record::of(EventRecord{.kind = kind, .request_id = id});
@@ -37,60 +36,32 @@ TEST(StatusBoard, KeepsTheLatestCycle) {
   EXPECT_EQ(board.latest()->cycle.cycle, 3U);
 }
 
-TEST(StatusBoard, FindsAReplyThatArrivedBeforeTheWait) {
+TEST(StatusBoard, TakesAReplyOnce) {
   StatusBoard board;
   board.update(reply(7, EventKind::kCommandRefused));
-  const auto got = board.waitReply(7, milliseconds(0));
+  EXPECT_FALSE(board.takeReply(6).has_value());
+  const auto got = board.takeReply(7);
   ASSERT_TRUE(got.has_value());
   EXPECT_EQ(got->kind, EventKind::kCommandRefused);
-  // Consumed.
-  EXPECT_FALSE(board.waitReply(7, milliseconds(0)).has_value());
+  EXPECT_FALSE(board.takeReply(7).has_value()) << "consumed";
 }
 
-TEST(StatusBoard, WakesTheWaiterWhenItsReplyArrives) {
+TEST(StatusBoard, TellsItsListenerOfEachReplyFromTheUpdatingThread) {
   StatusBoard board;
+  std::atomic<int> told{0};
+  board.setReplyListener([&told] { ++told; });
   std::thread telemetry([&board] {
-    std::this_thread::sleep_for(milliseconds(30));
-    board.update(reply(1));  // someone else's reply first: the waiter must keep waiting
-    std::this_thread::sleep_for(milliseconds(30));
+    board.update(Record::of(CycleRecord{.cycle = 1}));
+    board.update(reply(1));
+    board.update(reply(0));  // nobody's
     board.update(reply(2));
   });
-  const auto started = std::chrono::steady_clock::now();
-  const auto got = board.waitReply(2, milliseconds(5000));
-  const auto waited = std::chrono::steady_clock::now() - started;
   telemetry.join();
-  ASSERT_TRUE(got.has_value());
-  EXPECT_EQ(got->request_id, 2U);
-  EXPECT_GE(waited, milliseconds(50));
-  EXPECT_LT(waited, milliseconds(4000));
-  EXPECT_TRUE(board.waitReply(1, milliseconds(0)).has_value());
-}
-
-TEST(StatusBoard, TimesOutWithoutAReply) {
-  StatusBoard board;
-  board.update(reply(1));
-  const auto started = std::chrono::steady_clock::now();
-  EXPECT_FALSE(board.waitReply(2, milliseconds(50)).has_value());
-  const auto waited = std::chrono::steady_clock::now() - started;
-  EXPECT_GE(waited, milliseconds(50));
-  EXPECT_LT(waited, milliseconds(2000));
-}
-
-TEST(StatusBoard, OtherRepliesDoNotExtendTheTimeout) {
-  StatusBoard board;
-  std::atomic<bool> done{false};
-  std::thread chatter([&] {
-    for (std::uint32_t id = 100; !done.load(); ++id) {
-      board.update(reply(id));
-      std::this_thread::sleep_for(milliseconds(5));
-    }
-  });
-  const auto started = std::chrono::steady_clock::now();
-  EXPECT_FALSE(board.waitReply(1, milliseconds(100)).has_value());
-  const auto waited = std::chrono::steady_clock::now() - started;
-  done.store(true);
-  chatter.join();
-  EXPECT_LT(waited, milliseconds(2000));
+  EXPECT_EQ(told.load(), 2);
+  EXPECT_TRUE(board.takeReply(2).has_value());
+  board.setReplyListener({});
+  board.update(reply(3));
+  EXPECT_EQ(told.load(), 2) << "a cleared listener is not called";
 }
 
 TEST(StatusBoard, IgnoresEventsThatAreNotReplies) {
@@ -98,9 +69,9 @@ TEST(StatusBoard, IgnoresEventsThatAreNotReplies) {
   board.update(reply(0));  // request id 0: nobody's
   board.update(Record::of(EventRecord{.kind = EventKind::kStateChanged, .request_id = 4}));
   board.update(Record::of(EventRecord{.kind = EventKind::kSetpointStreamStarted, .request_id = 5}));
-  EXPECT_FALSE(board.waitReply(0, milliseconds(0)).has_value());
-  EXPECT_FALSE(board.waitReply(4, milliseconds(0)).has_value());
-  EXPECT_FALSE(board.waitReply(5, milliseconds(0)).has_value());
+  EXPECT_FALSE(board.takeReply(0).has_value());
+  EXPECT_FALSE(board.takeReply(4).has_value());
+  EXPECT_FALSE(board.takeReply(5).has_value());
 }
 
 TEST(StatusBoard, DropsTheOldestRepliesBeyondItsCapacity) {
@@ -109,10 +80,10 @@ TEST(StatusBoard, DropsTheOldestRepliesBeyondItsCapacity) {
     board.update(reply(id));
   }
   EXPECT_EQ(board.repliesDropped(), 2U);
-  EXPECT_FALSE(board.waitReply(1, milliseconds(0)).has_value());
-  EXPECT_FALSE(board.waitReply(2, milliseconds(0)).has_value());
+  EXPECT_FALSE(board.takeReply(1).has_value());
+  EXPECT_FALSE(board.takeReply(2).has_value());
   for (std::uint32_t id = 3; id <= 6; ++id) {
-    EXPECT_TRUE(board.waitReply(id, milliseconds(0)).has_value()) << id;
+    EXPECT_TRUE(board.takeReply(id).has_value()) << id;
   }
 }
 

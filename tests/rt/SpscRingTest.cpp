@@ -55,6 +55,21 @@ TEST(SpscRing, PopOnEmptyFailsAndLeavesOutputUntouched) {
   EXPECT_EQ(out, 7);
 }
 
+TEST(SpscRing, TellsTheProducerHowFullItIs) {
+  SpscRing<int> ring(4);
+  EXPECT_EQ(ring.producerFill(), 0U);
+  ASSERT_TRUE(ring.tryPush(1));
+  ASSERT_TRUE(ring.tryPush(2));
+  EXPECT_EQ(ring.producerFill(), 2U);
+  int out = 0;
+  ASSERT_TRUE(ring.tryPop(out));
+  EXPECT_EQ(ring.producerFill(), 1U);
+  ASSERT_TRUE(ring.tryPush(3));
+  ASSERT_TRUE(ring.tryPush(4));
+  ASSERT_TRUE(ring.tryPush(5));
+  EXPECT_EQ(ring.producerFill(), 4U);
+}
+
 TEST(SpscRing, HoldsExactlyCapacityRecords) {
   SpscRing<int> ring(8);
   for (int i = 0; i < 8; ++i) {
