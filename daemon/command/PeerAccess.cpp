@@ -1,45 +1,28 @@
 #include "daemon/command/PeerAccess.hpp"
 
-#include <grp.h>
-#include <pwd.h>
 #include <sys/socket.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <string>
-#include <vector>
 
 namespace qrecover::daemon {
 namespace {
 
-// The user's groups per the user database: its passwd gid and every group listing it.
-bool userInGroup(uid_t uid, gid_t group) {
-  std::vector<char> buffer(1024);
-  passwd entry{};
-  passwd* user = nullptr;
-  for (;;) {
-    const int error = ::getpwuid_r(uid, &entry, buffer.data(), buffer.size(), &user);
-    if (error == ERANGE && buffer.size() < (1U << 20U)) {
-      buffer.resize(buffer.size() * 2);
-      continue;
-    }
-    if (error != 0 || user == nullptr) {
-      return false;  // a uid without a user name is in no group
-    }
-    break;
-  }
-  const std::string name = user->pw_name;
+// The peer's supplementary groups; ERANGE tells how much room they need (NGROUPS_MAX is
+// 65536, so the loop ends).
+std::optional<std::vector<gid_t>> peerGroups(int fd) {
   std::vector<gid_t> groups(32);
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    int count = static_cast<int>(groups.size());
-    if (::getgrouplist(name.c_str(), user->pw_gid, groups.data(), &count) >= 0) {
-      groups.resize(static_cast<std::size_t>(count));
-      return std::find(groups.begin(), groups.end(), group) != groups.end();
+  for (;;) {
+    auto length = static_cast<socklen_t>(groups.size() * sizeof(gid_t));
+    if (::getsockopt(fd, SOL_SOCKET, SO_PEERGROUPS, groups.data(), &length) == 0) {
+      groups.resize(length / sizeof(gid_t));
+      return groups;
     }
-    // -1: too small; count now holds the size needed.
-    groups.resize(static_cast<std::size_t>(std::max(count, 1)) * 2);
+    if (errno != ERANGE || length <= groups.size() * sizeof(gid_t)) {
+      return std::nullopt;
+    }
+    groups.resize(length / sizeof(gid_t));
   }
-  return false;
 }
 
 }  // namespace
@@ -50,7 +33,11 @@ std::optional<PeerCredentials> peerCredentials(int fd) {
   if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &length) != 0 || length != sizeof(cred)) {
     return std::nullopt;
   }
-  return PeerCredentials{cred.pid, cred.uid, cred.gid};
+  std::optional<std::vector<gid_t>> groups = peerGroups(fd);
+  if (!groups) {
+    return std::nullopt;
+  }
+  return PeerCredentials{cred.pid, cred.uid, cred.gid, std::move(*groups)};
 }
 
 bool PeerAccess::allowed(const PeerCredentials& peer) const {
@@ -60,7 +47,8 @@ bool PeerAccess::allowed(const PeerCredentials& peer) const {
   if (!group_) {
     return false;
   }
-  return peer.gid == *group_ || userInGroup(peer.uid, *group_);
+  return peer.gid == *group_ ||
+         std::find(peer.groups.begin(), peer.groups.end(), *group_) != peer.groups.end();
 }
 
 }  // namespace qrecover::daemon

@@ -1,5 +1,6 @@
-// Who may use the command socket: SO_PEERCRED on every connection, checked against root, the
-// daemon's own user and the group. Clients run in forked children that became `nobody`.
+// Who may use the command socket: SO_PEERCRED and SO_PEERGROUPS on every connection, checked
+// against root, the daemon's own user and the group (the process's gid or a supplementary
+// group). Clients run in forked children that became `nobody`.
 // These tests run as root here and in CI; they skip only where setuid is impossible.
 #include <grp.h>
 #include <sys/stat.h>
@@ -57,9 +58,21 @@ TEST_F(CommandAccess, AllowsAGroupMemberByItsGid) {
   EXPECT_EQ(server->stats().denied, 0U);
 }
 
-TEST_F(CommandAccess, AllowsAGroupMemberByTheUserDatabase) {
-  // The process runs with a gid outside the group, but the user database (getgrouplist) puts
-  // its user in the group: nobody's primary group.
+TEST_F(CommandAccess, AllowsAGroupMemberByASupplementaryGroup) {
+  // As a login session, `sg`, or a DynamicUser's SupplementaryGroups= give it: neither the
+  // process's gid nor the user database puts nobody in group root, only the process's groups.
+  constexpr gid_t kUnrelatedGid = 4242;
+  loop.start();
+  startServer(commandConfig("root"));
+  // No chmod: the group on the file is what lets it connect, as the kernel sees the groups.
+  const std::string reply = requestAs(socket, nobodyUid(), kUnrelatedGid, "status\n", {0});
+  EXPECT_EQ(reply.rfind("ok state=", 0), 0U) << reply;
+  EXPECT_EQ(server->stats().denied, 0U);
+}
+
+TEST_F(CommandAccess, DeniesAProcessWithoutTheGroupWhateverTheUserDatabaseSays) {
+  // The user database lists nobody in its own group, but this process holds other groups only:
+  // access goes by the groups the kernel checks the socket file's mode with, not by a lookup.
   const std::string group = groupNameOf(nobodyGid());
   ASSERT_FALSE(group.empty());
   constexpr gid_t kUnrelatedGid = 4242;
@@ -67,8 +80,9 @@ TEST_F(CommandAccess, AllowsAGroupMemberByTheUserDatabase) {
   loop.start();
   startServer(commandConfig(group));
   openFileMode();
-  EXPECT_EQ(requestAs(socket, nobodyUid(), kUnrelatedGid, "status\n").rfind("ok state=", 0), 0U);
-  EXPECT_EQ(server->stats().denied, 0U);
+  EXPECT_EQ(requestAs(socket, nobodyUid(), kUnrelatedGid, "status\n", {4243}),
+            "error permission denied\n");
+  EXPECT_EQ(server->stats().denied, 1U);
 }
 
 TEST_F(CommandAccess, LetsOnlyRootInWhenTheGroupIsMissing) {
