@@ -1,10 +1,13 @@
 // The scenario files: each shipped one loads, errors name file:line:column and key, and the
 // scripted 2.0 m/s wall hit does what the paper's vehicle did (a hard hit that rolls it).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "tools/plant/GroundTruthCsv.hpp"
@@ -95,6 +98,31 @@ TEST(Scenario, MissingKeysTakeTheDefaults) {
   EXPECT_DOUBLE_EQ(s.physics.contact.stiffness, 2.4e4);
   EXPECT_TRUE(s.ground);
   EXPECT_TRUE(s.walls.empty());
+}
+
+// What a new user met: an empty file or a directory ran as the default scene, and a fractional
+// seed was silently truncated.
+TEST(Scenario, AnEmptyFileADirectoryAndAFractionalSeedAreErrors) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("scenario_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path empty = dir / "empty.toml";
+  std::ofstream(empty) << "# nothing but a comment\n";
+  const auto messageOf = [](const std::string& path) {
+    try {
+      (void)loadScenario(path);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(messageOf(empty.string()),
+            empty.string() + ": empty: a scenario file sets at least one table or key");
+  EXPECT_EQ(messageOf(dir.string()),
+            dir.string() + ": cannot read: is a directory, not a regular file");
+  std::filesystem::remove_all(dir);
+  EXPECT_EQ(errorOf("[imu]\nseed = 3.7\n"),
+            "bad.toml:2:8: imu.seed must be an integer: allowed 0..9000000000000000");
 }
 
 TEST(Scenario, OutOfRangeValueNamesFileLineKeyAndRange) {

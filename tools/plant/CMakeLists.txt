@@ -17,4 +17,5 @@ add_library(qrecover_plant STATIC
   ScenarioPlant.cpp
   Scene.cpp)
 qrecover_target_defaults(qrecover_plant)
-target_link_libraries(qrecover_plant PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(qrecover_plant PUBLIC Eigen3::Eigen
+  PRIVATE qrecover_config tomlplusplus::tomlplusplus)

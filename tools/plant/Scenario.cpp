@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <initializer_list>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <utility>
+
+#include "config/BoundedFile.hpp"
 
 namespace qrecover::plant {
 
@@ -69,6 +71,27 @@ class TableReader {
       return fallback;
     }
     return value;
+  }
+
+  // A whole number: `seed = 3.7` is an error, not 3.
+  std::int64_t integer(const char* key, std::int64_t fallback, std::int64_t lo, std::int64_t hi) {
+    const toml::node* node = find(key);
+    if (node == nullptr) {
+      return fallback;
+    }
+    const auto* number = node->as_integer();
+    if (number == nullptr) {
+      errors_.add(node->source(), full(key) + " must be an integer: allowed " + std::to_string(lo) +
+                                      ".." + std::to_string(hi));
+      return fallback;
+    }
+    if (number->get() < lo || number->get() > hi) {
+      errors_.add(node->source(), full(key) + " = " + std::to_string(number->get()) +
+                                      " is out of range: allowed " + std::to_string(lo) + ".." +
+                                      std::to_string(hi));
+      return fallback;
+    }
+    return number->get();
   }
 
   bool boolean(const char* key, bool fallback) {
@@ -335,7 +358,7 @@ void readPhysics(TableReader r, QuadrotorParams& p) {
 
 void readImu(TableReader r, Scenario& s) {
   ImuParams& i = s.imu;
-  s.imu_seed = static_cast<std::uint64_t>(r.number("seed", 1.0, 0.0, 9.0e15));
+  s.imu_seed = static_cast<std::uint64_t>(r.integer("seed", 1, 0, 9'000'000'000'000'000));
   i.odr_hz = r.number("odr_hz", i.odr_hz, 1000.0, 8000.0);
   s.imu_odr_error_ppm = r.number("odr_error_ppm", s.imu_odr_error_ppm, -10000.0, 10000.0);
   i.lever_arm_body_m = r.vector3("lever_arm_m", i.lever_arm_body_m, -0.5, 0.5);
@@ -396,28 +419,36 @@ Scenario build(const toml::table& root, const std::string& source_name) {
   return s;
 }
 
-}  // namespace
-
-Scenario parseScenario(std::string_view text, const std::string& source_name) {
-  toml::table root;
+toml::table parseRoot(std::string_view text, const std::string& source_name) {
   try {
-    root = toml::parse(text, source_name);
+    return toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
     Errors errors(source_name);
     errors.add(e.source(), std::string(e.description()));
     throw ScenarioError(errors.take());
   }
-  return build(root, source_name);
+}
+
+}  // namespace
+
+Scenario parseScenario(std::string_view text, const std::string& source_name) {
+  return build(parseRoot(text, source_name), source_name);
 }
 
 Scenario loadScenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) {
-    throw ScenarioError({path + ": cannot open"});
+  std::string error;
+  const std::optional<std::string> text =
+      config::readBoundedRegularFile(path, config::kMaxConfigBytes, error);
+  if (!text) {
+    throw ScenarioError({path + ": " + error});
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScenario(text.str(), path);
+  const toml::table root = parseRoot(*text, path);
+  if (root.empty()) {
+    // Every default is a vehicle at rest in an empty scene: a file that says nothing is a
+    // mistake (the wrong path, a truncated copy), not a scenario.
+    throw ScenarioError({path + ": empty: a scenario file sets at least one table or key"});
+  }
+  return build(root, path);
 }
 
 }  // namespace qrecover::plant
