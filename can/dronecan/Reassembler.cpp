@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <span>
 
 #include "can/dronecan/Crc16.hpp"
 #include "can/dronecan/FrameId.hpp"
@@ -18,6 +19,17 @@ bool Reassembler::registerType(const DataTypeDescriptor& type) noexcept {
     return false;
   }
   types_[type_count_++] = type;
+  return true;
+}
+
+bool Reassembler::reserveSession(std::uint8_t source_node_id) noexcept {
+  const auto reserved = std::span(reserved_sources_).first(reserved_count_);
+  if (reserved_count_ == kMaxReservedSessions || source_node_id < kNodeIdMin ||
+      source_node_id > kNodeIdMax ||
+      std::find(reserved.begin(), reserved.end(), source_node_id) != reserved.end()) {
+    return false;
+  }
+  reserved_sources_[reserved_count_++] = source_node_id;
   return true;
 }
 
@@ -77,7 +89,7 @@ RxResult Reassembler::accept(const can::CanFrame& frame) noexcept {
     if (first_payload.size() > type->max_payload_bytes) {
       return record(RxOutcome::kPayloadTooLong);
     }
-    session = freeSession();
+    session = freeSession(id->source_node_id);
     if (session == nullptr) {
       return record(RxOutcome::kNoFreeSession);
     }
@@ -178,13 +190,16 @@ Reassembler::Session* Reassembler::findSession(std::uint16_t data_type_id,
   return nullptr;
 }
 
-Reassembler::Session* Reassembler::freeSession() noexcept {
-  for (Session& session : sessions_) {
-    if (!session.active) {
-      return &session;
+Reassembler::Session* Reassembler::freeSession(std::uint8_t source_node_id) noexcept {
+  for (std::size_t i = 0; i < reserved_count_; ++i) {
+    if (reserved_sources_[i] == source_node_id && !sessions_[i].active) {
+      return &sessions_[i];
     }
   }
-  return nullptr;
+  const auto shared = std::span(sessions_).subspan(reserved_count_);
+  const auto it = std::find_if(shared.begin(), shared.end(),
+                               [](const Session& session) { return !session.active; });
+  return it == shared.end() ? nullptr : &*it;
 }
 
 bool Reassembler::timedOut(const Session& session, std::int64_t now_ns) const noexcept {

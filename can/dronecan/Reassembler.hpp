@@ -77,10 +77,17 @@ struct ReassemblerConfig {
 /// replaces it. A frame with the wrong toggle or transfer id is rejected but leaves the transfer
 /// under way, so that a frame a CAN controller delivered twice does not cost the transfer.
 /// Partial transfers older than the timeout are dropped at each accept() and at expire().
+///
+/// Sessions can be reserved for known sources (the configured ESCs): a reserved source starts its
+/// multi-frame transfers in its own session first, and every other source shares the sessions
+/// nobody reserved, so that start frames from any number of unknown (or spoofed) source ids can
+/// never take the session a known node's next transfer needs.
 class Reassembler {
  public:
   static constexpr std::size_t kMaxDataTypes = 8;
   static constexpr std::size_t kMaxSessions = 16;
+  /// At most this many sessions are reserved; the rest stay shared.
+  static constexpr std::size_t kMaxReservedSessions = 8;
   /// Largest payload a session can hold [bytes]; RawCommand's 35 is the largest type here.
   static constexpr std::size_t kMaxPayloadBytes = 64;
 
@@ -89,6 +96,11 @@ class Reassembler {
   /// Accepts transfers of `type` from now on. False (nothing registered) when the table is full,
   /// the id is already registered, or max_payload_bytes exceeds kMaxPayloadBytes.
   bool registerType(const DataTypeDescriptor& type) noexcept;
+
+  /// Reserves one session for multi-frame transfers from `source_node_id` [1, 127]. False
+  /// (nothing reserved) when kMaxReservedSessions are reserved, the id is out of range or
+  /// already has one.
+  bool reserveSession(std::uint8_t source_node_id) noexcept;
 
   /// Takes one received frame. Its timestamp_ns is the time the timeout is measured against.
   [[nodiscard]] RxResult accept(const can::CanFrame& frame) noexcept;
@@ -118,13 +130,17 @@ class Reassembler {
   RxResult complete(const Transfer& transfer) noexcept;
   [[nodiscard]] const DataTypeDescriptor* findType(std::uint16_t data_type_id) const noexcept;
   Session* findSession(std::uint16_t data_type_id, std::uint8_t source_node_id) noexcept;
-  Session* freeSession() noexcept;
+  /// A free session for a transfer from `source_node_id`: its reserved one, else a shared one.
+  Session* freeSession(std::uint8_t source_node_id) noexcept;
   [[nodiscard]] bool timedOut(const Session& session, std::int64_t now_ns) const noexcept;
 
   ReassemblerConfig config_;
   std::array<DataTypeDescriptor, kMaxDataTypes> types_{};
   std::size_t type_count_ = 0;
+  // sessions_[i] for i < reserved_count_ belongs to reserved_sources_[i]; the rest are shared.
   std::array<Session, kMaxSessions> sessions_{};
+  std::array<std::uint8_t, kMaxReservedSessions> reserved_sources_{};
+  std::size_t reserved_count_ = 0;
   std::array<std::uint8_t, kSingleFramePayloadBytes> single_frame_payload_{};
   RxStats stats_;
 };

@@ -298,6 +298,65 @@ TEST_F(DroneCanReassembler, RunsOutOfSessions) {
             kTransferComplete);
 }
 
+constexpr std::array<std::uint8_t, 4> kEscs{20, 21, 22, 23};
+
+TEST_F(DroneCanReassembler, UnknownSourcesNeverTakeAReservedSession) {
+  for (const std::uint8_t esc : kEscs) {
+    ASSERT_TRUE(rx_.reserveSession(esc));
+  }
+  // Start frames from every other node id: only the twelve shared sessions fill up.
+  std::size_t accepted = 0;
+  for (std::uint8_t node = 30; node < 127; ++node) {
+    accepted += rx_.accept(statusFrames(node, 0)[0]).outcome == kAccepted ? 1U : 0U;
+  }
+  EXPECT_EQ(accepted, Reassembler::kMaxSessions - 4);
+  EXPECT_EQ(rx_.stats().count(kNoFreeSession), 97U - accepted);
+  // The reserved nodes still get their transfers through, each in its own session.
+  for (const std::uint8_t esc : kEscs) {
+    const auto outcomes = feed(statusFrames(esc, 3, esc));
+    EXPECT_EQ(outcomes, (std::vector<RxOutcome>{kAccepted, kAccepted, kTransferComplete})) << +esc;
+    EXPECT_EQ(payloadOf(last_), statusPayload(esc));
+  }
+  // Interleaved: all four under way at once.
+  std::vector<std::vector<can::CanFrame>> transfers;
+  for (const std::uint8_t esc : kEscs) {
+    transfers.push_back(statusFrames(esc, 4, esc));
+  }
+  for (std::size_t frame = 0; frame < 3; ++frame) {
+    for (const auto& transfer : transfers) {
+      EXPECT_EQ(rx_.accept(transfer[frame]).outcome, frame < 2 ? kAccepted : kTransferComplete);
+    }
+  }
+}
+
+TEST_F(DroneCanReassembler, AReservedSourceFallsBackToASharedSession) {
+  ASSERT_TRUE(rx_.reserveSession(20));
+  // Two multi-frame types under way from node 20: the second takes a shared session.
+  ASSERT_EQ(rx_.accept(statusFrames(20, 0)[0]).outcome, kAccepted);
+  constexpr DataTypeDescriptor kLongType{
+      .data_type_id = 20001, .signature = 0x1122'3344'5566'7788ULL, .max_payload_bytes = 20};
+  ASSERT_TRUE(rx_.registerType(kLongType));
+  const std::vector<std::uint8_t> payload(20, 0x55);
+  std::array<can::CanFrame, 4> frames{};
+  const std::size_t count = encodeTransfer(
+      kLongType, {.priority = 24, .source_node_id = 20, .transfer_id = 0}, payload, frames);
+  ASSERT_GT(count, 1U);
+  EXPECT_EQ(rx_.accept(frames[0]).outcome, kAccepted);
+  EXPECT_EQ(rx_.activeSessions(), 2U);
+}
+
+TEST(DroneCanReassemblerReservation, RefusesDuplicatesInvalidIdsAndOverflow) {
+  Reassembler rx;
+  EXPECT_FALSE(rx.reserveSession(0));
+  EXPECT_FALSE(rx.reserveSession(128));
+  EXPECT_TRUE(rx.reserveSession(20));
+  EXPECT_FALSE(rx.reserveSession(20));
+  for (std::uint8_t node = 21; node < 20 + Reassembler::kMaxReservedSessions; ++node) {
+    EXPECT_TRUE(rx.reserveSession(node));
+  }
+  EXPECT_FALSE(rx.reserveSession(100));
+}
+
 TEST_F(DroneCanReassembler, CountsEveryFrameOnce) {
   std::vector<can::CanFrame> frames = statusFrames(20, 1);
   frames[1].data[7] ^= 0x20;
