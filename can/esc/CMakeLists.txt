@@ -1,6 +1,6 @@
 # The ESC link: the daemon's (master's) side of the DroneCAN ESC protocol, over any CanTransport.
 # Pure: the transport does the I/O, time is passed in.
-add_library(qrecover_esc_link STATIC EscLink.cpp)
+add_library(qrecover_esc_link STATIC EscLink.cpp RebootCorroboration.cpp)
 qrecover_target_defaults(qrecover_esc_link)
 target_link_libraries(qrecover_esc_link PUBLIC qrecover_dronecan)
 

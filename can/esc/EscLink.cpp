@@ -10,16 +10,6 @@ namespace {
 
 const EscReport kNoReport{};
 
-// RawCommand, esc.Status, NodeStatus: what a master listens to. ArmingStatus from another
-// node is of no use to us and stays unregistered (counted as kUnknownType).
-dronecan::Reassembler makeReassembler() noexcept {
-  dronecan::Reassembler rx;
-  rx.registerType(dronecan::RawCommand::kDescriptor);
-  rx.registerType(dronecan::EscStatus::kDescriptor);
-  rx.registerType(dronecan::NodeStatus::kDescriptor);
-  return rx;
-}
-
 // The transport stamps frames on the loop's clock; a stamp of 0 (none) or from the future
 // (a clock mix-up) would make a status look fresher than it is, so it falls back to `now_ns`.
 std::int64_t receiveTime(std::int64_t stamp_ns, std::int64_t now_ns) noexcept {
@@ -28,8 +18,23 @@ std::int64_t receiveTime(std::int64_t stamp_ns, std::int64_t now_ns) noexcept {
 
 }  // namespace
 
+// RawCommand, esc.Status, NodeStatus and ArmingStatus: what a master listens to (the first and
+// the last only to hear another master). Each ESC has a session of its own for its multi-frame
+// esc.Status.
+dronecan::Reassembler makeEscLinkReassembler(const EscLinkConfig& config) noexcept {
+  dronecan::Reassembler rx;
+  rx.registerType(dronecan::RawCommand::kDescriptor);
+  rx.registerType(dronecan::EscStatus::kDescriptor);
+  rx.registerType(dronecan::NodeStatus::kDescriptor);
+  rx.registerType(dronecan::ArmingStatus::kDescriptor);
+  for (const std::uint8_t node_id : config.node_ids) {
+    rx.reserveSession(node_id);
+  }
+  return rx;
+}
+
 EscLink::EscLink(CanTransport& transport, const EscLinkConfig& config) noexcept
-    : transport_(transport), config_(config), rx_(makeReassembler()) {}
+    : transport_(transport), config_(config), rx_(makeEscLinkReassembler(config)) {}
 
 template <dronecan::DroneCanMessage T>
 SendResult EscLink::publish(const T& message, std::uint8_t priority, std::uint64_t& sent) noexcept {
@@ -114,22 +119,30 @@ void EscLink::accept(const CanFrame& frame, std::int64_t now_ns) noexcept {
   const dronecan::Transfer& transfer = result.transfer;
   const std::int64_t time_ns = receiveTime(transfer.timestamp_ns, now_ns);
   if (const auto status = dronecan::decodeAs<dronecan::EscStatus>(transfer)) {
-    onEscStatus(*status, transfer.source_node_id, time_ns);
+    onEscStatus(*status, transfer, time_ns);
   } else if (const auto heartbeat = dronecan::decodeAs<dronecan::NodeStatus>(transfer)) {
     onNodeStatus(*heartbeat, transfer.source_node_id, time_ns);
   } else if (transfer.data_type_id == dronecan::RawCommand::kDataTypeId) {
     // Decoding is not needed: that someone commands the ESCs is the whole news.
     ++counters_.foreign_raw_commands;
-    last_foreign_raw_command_ns_ = time_ns;
-    last_foreign_raw_command_node_ = transfer.source_node_id;
+    onForeignMaster(transfer.source_node_id, time_ns);
+  } else if (transfer.data_type_id == dronecan::ArmingStatus::kDataTypeId) {
+    // Armed or not, whoever broadcasts it believes it is the ESCs' master.
+    ++counters_.foreign_arming_status;
+    onForeignMaster(transfer.source_node_id, time_ns);
   }
 }
 
-void EscLink::onEscStatus(const dronecan::EscStatus& status, std::uint8_t source,
+void EscLink::onForeignMaster(std::uint8_t source, std::int64_t time_ns) noexcept {
+  last_foreign_master_ns_ = time_ns;
+  last_foreign_master_node_ = source;
+}
+
+void EscLink::onEscStatus(const dronecan::EscStatus& status, const dronecan::Transfer& transfer,
                           std::int64_t time_ns) noexcept {
   // The ESC is known by its node id; its esc_index is checked, not trusted, so that two ESCs
   // configured with the same slot cannot overwrite each other's report.
-  const std::size_t motor = motorOf(source);
+  const std::size_t motor = motorOf(transfer.source_node_id);
   if (motor == kMotorCount) {
     ++counters_.unknown_node_frames;
     return;
@@ -148,6 +161,9 @@ void EscLink::onEscStatus(const dronecan::EscStatus& status, std::uint8_t source
   report.power_rating_pct = status.power_rating_pct;
   report.esc_index = status.esc_index;
   ++report.status_count;
+  if (reboot_checks_[motor].onEscStatus(transfer.transfer_id, time_ns)) {
+    ++report.reboots;
+  }
 }
 
 void EscLink::onNodeStatus(const dronecan::NodeStatus& status, std::uint8_t source,
@@ -159,8 +175,8 @@ void EscLink::onNodeStatus(const dronecan::NodeStatus& status, std::uint8_t sour
   }
   EscReport& report = reports_[motor];
   // Uptime only grows while a node runs; going backwards means it restarted (and an AM32 ESC
-  // then needs a zero command again before it spins).
-  if (report.node_status_seen && status.uptime_sec < report.uptime_s) {
+  // then needs a zero command again before it spins), once something else agrees.
+  if (reboot_checks_[motor].onNodeStatus(status.uptime_sec, time_ns)) {
     ++report.reboots;
   }
   report.node_status_seen = true;

@@ -2,7 +2,9 @@
 // The daemon's side of the DroneCAN ESC protocol (the bus master), over any CanTransport: it
 // publishes esc.RawCommand, safety.ArmingStatus and its own NodeStatus, and keeps what the ESCs
 // report of themselves (esc.Status, NodeStatus). It also watches for a second master: any
-// RawCommand it hears was sent by someone else.
+// RawCommand or ArmingStatus it hears was sent by someone else. Its reassembler keeps a session
+// for each configured ESC, so that start frames from other (or spoofed) node ids cannot starve
+// their esc.Status; a reboot is counted only when corroborated (RebootCorroboration.hpp).
 //
 // Real-time safe: no allocation, no system calls beyond the transport's, no clock reads; time is
 // passed in [ns, CLOCK_MONOTONIC, the clock of the transport's receive stamps].
@@ -14,6 +16,7 @@
 #include "can/dronecan/MessageCodec.hpp"
 #include "can/dronecan/Reassembler.hpp"
 #include "can/dronecan/TransferId.hpp"
+#include "can/esc/RebootCorroboration.hpp"
 
 namespace qrecover::can {
 
@@ -54,7 +57,9 @@ struct EscReport {
   std::uint32_t uptime_s = 0;            ///< [s]
   std::uint8_t health = 0, mode = 0;     ///< NodeStatus health [0, 3] and mode [0, 7]
   std::uint64_t node_status_count = 0;   ///< NodeStatus messages received
-  std::uint32_t reboots = 0;             ///< NodeStatus uptime went backwards
+  /// Corroborated restarts: the NodeStatus uptime went backwards and the esc.Status stream or
+  /// the next NodeStatus agreed (RebootCorroboration.hpp).
+  std::uint32_t reboots = 0;
 };
 
 struct EscLinkCounters {
@@ -66,6 +71,8 @@ struct EscLinkCounters {
   /// RawCommand transfers heard: a second master on the bus. The transport never hands us our
   /// own frames, so one bearing our own node id is another master with a clashing id: counted.
   std::uint64_t foreign_raw_commands = 0;
+  /// ArmingStatus transfers heard: another master, armed or not (ours never come back either).
+  std::uint64_t foreign_arming_status = 0;
   /// esc.Status transfers from a node id that is none of node_ids.
   std::uint64_t unknown_node_frames = 0;
   /// Frames bearing our own node id: the transport never hands us our own frames, so another
@@ -79,6 +86,10 @@ struct EscLinkCounters {
   std::uint64_t poll_limit_hits = 0;
   dronecan::RxStats rx;  ///< the reassembler's frame outcomes, as of the last poll()
 };
+
+/// The reassembler an EscLink with `config` receives with: the types it registers and the
+/// sessions it reserves for the ESCs (public for the fuzz target, which mirrors it).
+dronecan::Reassembler makeEscLinkReassembler(const EscLinkConfig& config) noexcept;
 
 class EscLink {
  public:
@@ -101,10 +112,14 @@ class EscLink {
   const EscReport& report(std::size_t motor) const noexcept;
   /// No esc.Status yet, or the latest is older than status_timeout_ns (any index beyond 3 too).
   bool stale(std::size_t motor, std::int64_t now_ns) const noexcept;
-  /// Receive time of the latest RawCommand from another node [ns]; 0 if never.
-  std::int64_t lastForeignRawCommandNs() const noexcept { return last_foreign_raw_command_ns_; }
-  /// Source node id of that RawCommand; 0 if never.
-  std::uint8_t lastForeignRawCommandNode() const noexcept { return last_foreign_raw_command_node_; }
+  /// RawCommand and ArmingStatus transfers heard from other nodes: another master's traffic.
+  std::uint64_t foreignMasterTransfers() const noexcept {
+    return counters_.foreign_raw_commands + counters_.foreign_arming_status;
+  }
+  /// Receive time of the latest of them [ns]; 0 if never.
+  std::int64_t lastForeignMasterNs() const noexcept { return last_foreign_master_ns_; }
+  /// Source node id of that transfer; 0 if never.
+  std::uint8_t lastForeignMasterNode() const noexcept { return last_foreign_master_node_; }
   const EscLinkCounters& counters() const noexcept { return counters_; }
   /// The transport's own counts: error frames, frames it dropped, the link's losses and reopens.
   const TransportCounters& transportCounters() const noexcept { return transport_.counters(); }
@@ -114,10 +129,11 @@ class EscLink {
   template <dronecan::DroneCanMessage T>
   SendResult publish(const T& message, std::uint8_t priority, std::uint64_t& sent) noexcept;
   void accept(const CanFrame& frame, std::int64_t now_ns) noexcept;
-  void onEscStatus(const dronecan::EscStatus& status, std::uint8_t source,
+  void onEscStatus(const dronecan::EscStatus& status, const dronecan::Transfer& transfer,
                    std::int64_t time_ns) noexcept;
   void onNodeStatus(const dronecan::NodeStatus& status, std::uint8_t source,
                     std::int64_t time_ns) noexcept;
+  void onForeignMaster(std::uint8_t source, std::int64_t time_ns) noexcept;
   /// The motor whose ESC has `node_id`, or kMotorCount.
   std::size_t motorOf(std::uint8_t node_id) const noexcept;
 
@@ -126,8 +142,9 @@ class EscLink {
   dronecan::Reassembler rx_;
   dronecan::TransferIdCounters transfer_ids_;
   std::array<EscReport, kMotorCount> reports_{};
-  std::int64_t last_foreign_raw_command_ns_ = 0;
-  std::uint8_t last_foreign_raw_command_node_ = 0;
+  std::array<RebootCorroboration, kMotorCount> reboot_checks_{};
+  std::int64_t last_foreign_master_ns_ = 0;
+  std::uint8_t last_foreign_master_node_ = 0;
   EscLinkCounters counters_{};
 };
 

@@ -64,12 +64,14 @@ const EscObservation& EscMonitor::observe(const can::EscLink& esc, std::int64_t 
   observation_.stale_mask = stale_mask_;
   observation_.error_mask = error_mask_;
 
-  // The count, not the time, says whether a new foreign RawCommand arrived: a time of 0 is both
-  // "never" and a valid stamp on a clock that starts at 0.
-  const std::uint64_t foreign = esc.counters().foreign_raw_commands;
-  if (foreign != foreign_raw_commands_) {
-    foreign_raw_commands_ = foreign;
-    last_foreign_ns_ = esc.lastForeignRawCommandNs();
+  // The count, not the time, says whether a new foreign RawCommand or ArmingStatus arrived: a
+  // time of 0 is both "never" and a valid stamp on a clock that starts at 0.
+  const std::uint64_t foreign = esc.foreignMasterTransfers();
+  if (foreign != foreign_master_transfers_) {
+    foreign_master_transfers_ = foreign;
+    last_foreign_ns_ = esc.lastForeignMasterNs();
+    observation_.foreign_master_heard = true;
+    observation_.last_foreign_master_ns = last_foreign_ns_;
     if (!foreign_episode_) {
       foreign_episode_ = true;
       sink.publish(Record::of(EventRecord{.time_ns = now_ns,

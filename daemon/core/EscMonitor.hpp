@@ -19,15 +19,19 @@ struct EscObservation {
   /// desyncs and overcurrent events; a rising count is an ESC in trouble, not a lost line).
   std::uint8_t error_mask = 0;
   bool foreign_master_recent = false;
+  /// Another master's RawCommand or ArmingStatus has been heard since start, the latest at
+  /// last_foreign_master_ns [ns] (what the loop's listen-before-talk window counts from).
+  bool foreign_master_heard = false;
+  std::int64_t last_foreign_master_ns = 0;
   std::array<std::int32_t, can::kMotorCount> rpm{};  ///< last reported [rev/min]
 };
 
 class EscMonitor {
  public:
-  /// A foreign RawCommand makes the foreign master "recent" for `foreign_master_holdoff_ns`; an
-  /// episode ends when that long passes without one.
-  /// An ESC whose error count rose stays in error_mask for `error_holdoff_ns`; its kEscErrors
-  /// event repeats at most once per hold-off while the count keeps rising.
+  /// A foreign RawCommand or ArmingStatus makes the foreign master "recent" for
+  /// `foreign_master_holdoff_ns`; an episode ends when that long passes without one. An ESC whose
+  /// error count rose stays in error_mask for `error_holdoff_ns`; its kEscErrors event repeats at
+  /// most once per hold-off while the count keeps rising.
   EscMonitor(std::int64_t foreign_master_holdoff_ns, std::int64_t error_holdoff_ns) noexcept;
 
   /// Reads the link's reports after its poll(now_ns); publishes the edges to `sink`.
@@ -51,7 +55,7 @@ class EscMonitor {
   std::array<std::int64_t, can::kMotorCount> last_error_rise_ns_{};
   std::array<std::int64_t, can::kMotorCount> last_error_event_ns_{};
   std::uint8_t error_mask_ = 0;
-  std::uint64_t foreign_raw_commands_ = 0;
+  std::uint64_t foreign_master_transfers_ = 0;
   std::int64_t last_foreign_ns_ = 0;
   bool foreign_episode_ = false;
   EscObservation observation_{};

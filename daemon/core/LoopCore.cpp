@@ -590,11 +590,11 @@ void LoopCore::recordInputs(CycleRecord& record) const noexcept {
                     .error_count = report.error_count,
                     .reboots = report.reboots};
   }
-  const std::uint64_t foreign = esc_.counters().foreign_raw_commands;
+  const std::uint64_t foreign = esc_.foreignMasterTransfers();
   record.foreign_raw_commands =
       static_cast<std::uint32_t>(std::min<std::uint64_t>(foreign, UINT32_MAX));
   record.foreign_raw_command_offset_ns =
-      foreign > 0 ? offset(esc_.lastForeignRawCommandNs()) : EscFeedback::kStatusNever;
+      foreign > 0 ? offset(esc_.lastForeignMasterNs()) : EscFeedback::kStatusNever;
 }
 
 VehicleInputs LoopCore::vehicleInputs() const noexcept {

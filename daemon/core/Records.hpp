@@ -160,7 +160,7 @@ struct CycleRecord {
   std::uint8_t commands_taken = 0;  ///< from the command ring this cycle (up to 16)
   std::array<Command, kRecordedCommands> commands{};  ///< the first min(commands_taken, 4)
   std::array<EscFeedback, 4> esc{};                   ///< per motor
-  std::uint32_t foreign_raw_commands = 0;  ///< RawCommand transfers heard from another master
+  std::uint32_t foreign_raw_commands = 0;  ///< RawCommand, ArmingStatus heard from another master
   /// The latest one's receive time minus time_ns [ns], clamped as EscFeedback's; kStatusNever.
   std::int32_t foreign_raw_command_offset_ns = EscFeedback::kStatusNever;
 };

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "can/SocketCanTransport.hpp"
+#include "can/dronecan/ArmingStatus.hpp"
 #include "can/dronecan/EscStatus.hpp"
 #include "can/dronecan/NodeStatus.hpp"
 #include "can/dronecan/RawCommand.hpp"
@@ -161,9 +162,10 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
     logMessage(LOG_ERR, "cannot open the ESC bus: " + error);
     return 1;
   }
-  const std::array<std::uint16_t, 3> wanted{dronecan::EscStatus::kDescriptor.data_type_id,
+  const std::array<std::uint16_t, 4> wanted{dronecan::EscStatus::kDescriptor.data_type_id,
                                             dronecan::NodeStatus::kDescriptor.data_type_id,
-                                            dronecan::RawCommand::kDescriptor.data_type_id};
+                                            dronecan::RawCommand::kDescriptor.data_type_id,
+                                            dronecan::ArmingStatus::kDescriptor.data_type_id};
   transport->setDataTypeFilter(wanted);
   can::EscLink esc(*transport, can::escLinkConfigFrom(config));
 

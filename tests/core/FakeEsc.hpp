@@ -67,11 +67,14 @@ class FakeEsc {
   /// Stops (true) or resumes (false) everything it publishes, as a cut wire would.
   void setSilent(bool silent) noexcept { silent_ = silent; }
 
-  /// Restarts at `now_ns`: uptime from 0, disarmed, and its first NodeStatus right away (which is
-  /// how the master learns of the reboot: uptime went backwards).
+  /// Restarts at `now_ns`: uptime from 0, disarmed, transfer ids from 0, and its first esc.Status
+  /// and NodeStatus right away, as AM32 after start-up (which is how the master learns of the
+  /// reboot: the uptime went backwards and the esc.Status transfer ids restarted).
   void reboot(std::int64_t now_ns) noexcept {
     boot_ns_ = now_ns;
+    next_status_ns_ = now_ns;
     next_node_status_ns_ = now_ns;
+    transfer_ids_ = dronecan::TransferIdCounters{};
     armed_ = false;
     zero_seen_ = false;
     error_count_ = 0;  // AM32 counts from its boot

@@ -213,7 +213,90 @@ TEST_F(EscLinkTest, AStampLaterThanNowCountsAsReceivedNow) {
   EXPECT_TRUE(link.stale(0, 601 * kMs));
 }
 
-TEST_F(EscLinkTest, UptimeGoingBackwardsCountsAReboot) {
+// Motor 4's ESC as an AM32 node: NodeStatus every second, esc.Status every 40 ms, transfer ids
+// from 0 at every boot.
+class Am32Node {
+ public:
+  Am32Node(MemoryCanBus& bus, CanTransport& port) : bus_(bus), port_(port) {}
+  /// Runs the node from `from_ns` to `to_ns` (exclusive), polling `link` every millisecond.
+  void run(EscLink& link, std::int64_t from_ns, std::int64_t to_ns) {
+    for (std::int64_t t = from_ns; t < to_ns; t += kMs) {
+      bus_.setTime(t);
+      if ((t - boot_ns_) % (40 * kMs) == 0) {
+        sendFrom(port_, statusWith(0, 3), 23, status_tid_);
+        status_tid_ = dronecan::nextTransferId(status_tid_);
+      }
+      if ((t - boot_ns_) % (1000 * kMs) == 0) {
+        sendFrom(port_, heartbeat(static_cast<std::uint32_t>((t - boot_ns_) / (1000 * kMs))), 23,
+                 node_tid_);
+        node_tid_ = dronecan::nextTransferId(node_tid_);
+      }
+      link.poll(t);
+    }
+  }
+  void reboot(std::int64_t now_ns) {
+    boot_ns_ = now_ns;
+    status_tid_ = 0;
+    node_tid_ = 0;
+  }
+  [[nodiscard]] std::uint8_t nextStatusTransferId() const { return status_tid_; }
+
+ private:
+  MemoryCanBus& bus_;
+  CanTransport& port_;
+  std::int64_t boot_ns_ = 0;
+  std::uint8_t status_tid_ = 0;
+  std::uint8_t node_tid_ = 0;
+};
+
+TEST_F(EscLinkTest, ARebootIsCountedWhenTheEscStatusStreamRestartsWithTheUptime) {
+  EscLink link(master_port, EscLinkConfig{});
+  Am32Node esc(bus, esc_port);
+  esc.run(link, 0, 2'500 * kMs);
+  ASSERT_EQ(link.report(3).uptime_s, 2U);
+  ASSERT_NE(esc.nextStatusTransferId(), 0U);  // its first esc.Status after boot breaks the sequence
+  esc.reboot(2'500 * kMs);
+  esc.run(link, 2'500 * kMs, 2'501 * kMs);  // both at once after start-up, as AM32
+  EXPECT_EQ(link.report(3).reboots, 1U);
+  EXPECT_EQ(link.report(3).uptime_s, 0U);
+  esc.run(link, 2'501 * kMs, 6'000 * kMs);  // and then it just counts on
+  EXPECT_EQ(link.report(3).reboots, 1U);
+  EXPECT_EQ(link.report(0).reboots, 0U);
+}
+
+TEST_F(EscLinkTest, ARebootWhoseFirstStatusLooksInSequenceIsCountedOneHeartbeatLater) {
+  EscLink link(master_port, EscLinkConfig{});
+  Am32Node esc(bus, esc_port);
+  esc.run(link, 0, 1'280 * kMs);  // 32 esc.Status: the next transfer id is 0 anyway
+  ASSERT_EQ(esc.nextStatusTransferId(), 0U);
+  esc.reboot(1'280 * kMs);
+  esc.run(link, 1'280 * kMs, 2'279 * kMs);
+  EXPECT_EQ(link.report(3).reboots, 0U);    // uptime 0 alone is only a candidate
+  esc.run(link, 2'279 * kMs, 2'281 * kMs);  // uptime 1, counting on from the boot
+  EXPECT_EQ(link.report(3).reboots, 1U);
+}
+
+TEST_F(EscLinkTest, AFallingUptimeAloneIsNoReboot) {
+  EscLink link(master_port, EscLinkConfig{});
+  Am32Node esc(bus, esc_port);
+  esc.run(link, 0, 3'000 * kMs);
+  // A spoofed heartbeat with motor 4's node id, uptime 0, between the ESC's own: the ESC's next
+  // heartbeat goes on with its count and drops the claim.
+  for (std::int64_t t = 3'000 * kMs; t < 10'000 * kMs; t += 1'000 * kMs) {
+    esc.run(link, t, t + 300 * kMs);
+    sendFrom(esc_port, heartbeat(0), 23, 0);
+    esc.run(link, t + 300 * kMs, t + 1'000 * kMs);
+  }
+  EXPECT_EQ(link.report(3).reboots, 0U);
+  EXPECT_EQ(link.report(3).node_status_count, 17U);
+  // An uptime that jumps forward (a spoofed huge one) does not move the count either, so the
+  // ESC's own heartbeat afterwards is no fall.
+  sendFrom(esc_port, heartbeat(1'000'000), 23, 0);
+  esc.run(link, 10'000 * kMs, 13'000 * kMs);
+  EXPECT_EQ(link.report(3).reboots, 0U);
+}
+
+TEST_F(EscLinkTest, UptimeGoingBackwardsAloneCountsNoReboot) {
   EscLink link(master_port, EscLinkConfig{});
   std::uint8_t transfer_id = 0;
   for (const std::uint32_t uptime : {5U, 6U, 7U, 0U, 1U, 2U, 0U}) {
@@ -223,7 +306,7 @@ TEST_F(EscLinkTest, UptimeGoingBackwardsCountsAReboot) {
   const EscReport& motor4 = link.report(3);
   EXPECT_TRUE(motor4.node_status_seen);
   EXPECT_EQ(motor4.uptime_s, 0U);
-  EXPECT_EQ(motor4.reboots, 2U);
+  EXPECT_EQ(motor4.reboots, 0U);  // all at one instant: no count fits them
   EXPECT_EQ(motor4.node_status_count, 7U);
   EXPECT_EQ(link.report(0).reboots, 0U);
   // A heartbeat from a node that is no ESC is no reboot of anything.
@@ -246,12 +329,17 @@ TEST_F(EscLinkTest, HealthAndModeAreReported) {
   EXPECT_EQ(link.report(0).uptime_s, 3U);
 }
 
-TEST_F(EscLinkTest, RawCommandFromAnotherNodeRevealsASecondMaster) {
+TEST_F(EscLinkTest, RawCommandOrArmingStatusFromAnotherNodeRevealsASecondMaster) {
   EscLink link(master_port, EscLinkConfig{});
-  EXPECT_EQ(link.lastForeignRawCommandNs(), 0);
-  sendFrom(esc_port, dronecan::ArmingStatus{.status = 255}, 11, 0, 16);
+  EXPECT_EQ(link.lastForeignMasterNs(), 0);
+  EXPECT_EQ(link.foreignMasterTransfers(), 0U);
+  // A disarmed master broadcasting DISARMED is a master too: it would disarm our ESCs.
+  bus.setTime(1 * kMs);
+  sendFrom(esc_port, dronecan::ArmingStatus{.status = 0}, 12, 0, 16);
   link.poll(1 * kMs);
-  EXPECT_EQ(link.lastForeignRawCommandNs(), 0);  // arming alone is not a master commanding
+  EXPECT_EQ(link.counters().foreign_arming_status, 1U);
+  EXPECT_EQ(link.lastForeignMasterNs(), 1 * kMs);
+  EXPECT_EQ(link.lastForeignMasterNode(), 12);
 
   dronecan::RawCommand command;
   command.count = 4;
@@ -259,12 +347,14 @@ TEST_F(EscLinkTest, RawCommandFromAnotherNodeRevealsASecondMaster) {
   sendFrom(esc_port, command, 11, 0, 0);
   link.poll(8 * kMs);
   EXPECT_EQ(link.counters().foreign_raw_commands, 1U);
-  EXPECT_EQ(link.lastForeignRawCommandNs(), 7 * kMs);
-  EXPECT_EQ(link.lastForeignRawCommandNode(), 11);
+  EXPECT_EQ(link.foreignMasterTransfers(), 2U);
+  EXPECT_EQ(link.lastForeignMasterNs(), 7 * kMs);
+  EXPECT_EQ(link.lastForeignMasterNode(), 11);
   // Our own sends are never counted (the transport does not hand them back).
   ASSERT_EQ(link.sendRawCommand({1, 2, 3, 4}), SendResult::kSent);
+  ASSERT_EQ(link.sendArmingStatus(false), SendResult::kSent);
   link.poll(9 * kMs);
-  EXPECT_EQ(link.counters().foreign_raw_commands, 1U);
+  EXPECT_EQ(link.foreignMasterTransfers(), 2U);
 }
 
 TEST_F(EscLinkTest, FramesWithOurOwnNodeIdAreANodeIdClash) {
@@ -276,7 +366,7 @@ TEST_F(EscLinkTest, FramesWithOurOwnNodeIdAreANodeIdClash) {
   link.poll(3 * kMs);
   EXPECT_EQ(link.counters().own_node_id_frames, 1U);
   EXPECT_EQ(link.counters().foreign_raw_commands, 1U);
-  EXPECT_EQ(link.lastForeignRawCommandNs(), 3 * kMs);
+  EXPECT_EQ(link.lastForeignMasterNs(), 3 * kMs);
 }
 
 TEST_F(EscLinkTest, PollTakesAtMostItsLimitOfFrames) {

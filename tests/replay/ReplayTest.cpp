@@ -31,38 +31,41 @@ struct Flight {
   std::vector<CycleRecord> cycles;
 };
 
-// The 2.0 m/s wall hit as tools/sim/Experiment flies it: held still for the gyro bias, armed,
-// a level hover setpoint streamed at 50 Hz, released toward the wall, 1 s after the release.
-const Flight& wallHit() {
-  static const Flight flight = [] {
-    Flight f;
-    const plant::Scenario scenario =
-        plant::loadScenario(std::string(QRECOVER_SCENARIOS) + "/wall_2p0.toml");
-    f.config = sim::calibratedFor(config::defaults(), scenario);
-    const double hold_s = 1.5;
-    sim::ClosedLoopSim sim(
-        f.config, scenario,
-        [&f](const daemon::Record& r) {
-          if (r.kind == daemon::Record::Kind::kCycle) {
-            f.cycles.push_back(r.cycle);
-          }
-        },
-        hold_s);
-    const daemon::Command setpoint = sim::levelHoverSetpoint(f.config, scenario.attitude_rad.z());
-    bool armed = false;
-    for (int k = 0; k < 2500; ++k) {
-      if (!armed && sim.core().imu().status == daemon::ImuStatus::kReady &&
-          sim.elapsedS() > hold_s - 0.3) {
-        sim.command({.kind = daemon::CommandKind::kArm, .request_id = 1});
-        armed = true;
-      }
-      if (armed && k % 20 == 0) {
-        sim.command(setpoint);
-      }
-      sim.step();
+// A scenario as tools/sim/Experiment flies it: held still for the gyro bias, armed, a level
+// hover setpoint streamed at 50 Hz, released, `steps` cycles in all.
+Flight fly(const std::string& scenario_file, int steps) {
+  Flight f;
+  const plant::Scenario scenario =
+      plant::loadScenario(std::string(QRECOVER_SCENARIOS) + "/" + scenario_file);
+  f.config = sim::calibratedFor(config::defaults(), scenario);
+  const double hold_s = 1.5;
+  sim::ClosedLoopSim sim(
+      f.config, scenario,
+      [&f](const daemon::Record& r) {
+        if (r.kind == daemon::Record::Kind::kCycle) {
+          f.cycles.push_back(r.cycle);
+        }
+      },
+      hold_s);
+  const daemon::Command setpoint = sim::levelHoverSetpoint(f.config, scenario.attitude_rad.z());
+  bool armed = false;
+  for (int k = 0; k < steps; ++k) {
+    if (!armed && sim.core().imu().status == daemon::ImuStatus::kReady &&
+        sim.elapsedS() > hold_s - 0.3) {
+      sim.command({.kind = daemon::CommandKind::kArm, .request_id = 1});
+      armed = true;
     }
-    return f;
-  }();
+    if (armed && k % 20 == 0) {
+      sim.command(setpoint);
+    }
+    sim.step();
+  }
+  return f;
+}
+
+// The 2.0 m/s wall hit, 1 s after the release.
+const Flight& wallHit() {
+  static const Flight flight = fly("wall_2p0.toml", 2500);
   return flight;
 }
 
@@ -104,6 +107,17 @@ TEST(Replay, ACollisionRunReplaysWithNoDifference) {
   EXPECT_TRUE(result.identical()) << describe(result);
   EXPECT_EQ(result.cycles_replayed, f.cycles.size());
   EXPECT_TRUE(result.started_at_daemon_start);
+}
+
+TEST(Replay, AnEscRebootReplaysWithNoDifference) {
+  // Motor 4's emulated ESC reboots 1.5 s into the hover: the link saw its esc.Status restart and
+  // its uptime fall; the replay must show the link the same.
+  const Flight f = fly("faults/esc_reboot.toml", 4'500);
+  ASSERT_EQ(f.cycles.back().esc[3].reboots, 1U);
+  const auto guard = guardOf(f.config);
+  const ReplayResult result = replay(f.config, guard.get(), f.cycles);
+  EXPECT_TRUE(result.identical()) << describe(result);
+  EXPECT_EQ(result.cycles_replayed, f.cycles.size());
 }
 
 TEST(Replay, ThroughTheCsvFileToo) {

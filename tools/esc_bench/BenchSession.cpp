@@ -34,7 +34,7 @@ bool BenchSession::foreignMasterSeen() noexcept {
     return false;
   }
   another_master_ = true;
-  other_master_node_ = link_.lastForeignRawCommandNode();
+  other_master_node_ = link_.lastForeignMasterNode();
   return true;
 }
 

@@ -8,8 +8,9 @@
 namespace qrecover::replay {
 namespace {
 
-// NodeStatus uptime of the replayed ESCs: each recorded reboot sends one a second lower (the ESC
-// link counts a reboot when the uptime goes backwards).
+// NodeStatus uptime of the replayed ESCs at the start: they booted long ago. A recorded reboot
+// is replayed as the ESC link saw one: its esc.Status transfer ids restart at 0 and a NodeStatus
+// with uptime 0 follows (RebootCorroboration.hpp).
 constexpr std::uint32_t kReplayUptimeS = 1'000'000;
 
 }  // namespace
@@ -69,8 +70,7 @@ void ReplayEscBus::load(const daemon::CycleRecord& record) {
     }
     while (reboots_[motor] < esc.reboots) {
       ++reboots_[motor];
-      queue(dronecan::NodeStatus{.uptime_sec = kReplayUptimeS - reboots_[motor]},
-            config_.node_ids[motor], motor_ids_[motor], record.time_ns);
+      queueReboot(motor, record);
     }
     if (esc.status_offset_ns == EscFeedback::kStatusNever ||
         (esc.status_offset_ns == EscFeedback::kStatusTooOld && status_sent_[motor])) {
@@ -80,13 +80,7 @@ void ReplayEscBus::load(const daemon::CycleRecord& record) {
     if (status_sent_[motor] && time_ns == status_time_ns_[motor]) {
       continue;  // no new esc.Status in this cycle
     }
-    queue(dronecan::EscStatus{.error_count = esc.error_count,
-                              .voltage_v = esc.voltage_v,
-                              .rpm = record.esc_rpm[motor],
-                              .esc_index = config_.esc_index[motor]},
-          config_.node_ids[motor], motor_ids_[motor], time_ns);
-    status_sent_[motor] = true;
-    status_time_ns_[motor] = time_ns;
+    queueStatus(motor, record, time_ns);
   }
   if (!started_) {
     foreign_raw_commands_ = record.foreign_raw_commands;
@@ -99,6 +93,43 @@ void ReplayEscBus::load(const daemon::CycleRecord& record) {
           record.time_ns + record.foreign_raw_command_offset_ns);
   }
   started_ = true;
+}
+
+void ReplayEscBus::queueStatus(std::size_t motor, const daemon::CycleRecord& record,
+                               std::int64_t time_ns) {
+  const daemon::EscFeedback& esc = record.esc[motor];
+  queue(dronecan::EscStatus{.error_count = esc.error_count,
+                            .voltage_v = esc.voltage_v,
+                            .rpm = record.esc_rpm[motor],
+                            .esc_index = config_.esc_index[motor]},
+        config_.node_ids[motor], motor_ids_[motor], time_ns);
+  ++statuses_since_boot_[motor];
+  status_sent_[motor] = true;
+  status_time_ns_[motor] = time_ns;
+}
+
+void ReplayEscBus::restartTransferIds(std::size_t motor) noexcept {
+  motor_ids_[motor] = dronecan::TransferIdCounters{};
+  statuses_since_boot_[motor] = 0;
+}
+
+void ReplayEscBus::queueReboot(std::size_t motor, const daemon::CycleRecord& record) {
+  const daemon::EscFeedback& esc = record.esc[motor];
+  const std::int64_t status_ns = esc.status_offset_ns > daemon::EscFeedback::kStatusTooOld
+                                     ? record.time_ns + esc.status_offset_ns
+                                     : record.time_ns;
+  // A restart is a transfer id 0 that does not follow 31; after a 31 the first 0 is in sequence,
+  // so a second one is needed (the same report twice changes nothing the link reports).
+  const bool last_was_31 = statuses_since_boot_[motor] > 0 &&
+                           statuses_since_boot_[motor] % dronecan::kTransferIdCount == 0;
+  restartTransferIds(motor);
+  if (last_was_31) {
+    queueStatus(motor, record, status_ns);
+    restartTransferIds(motor);
+  }
+  queueStatus(motor, record, status_ns);
+  queue(dronecan::NodeStatus{.uptime_sec = 0}, config_.node_ids[motor], motor_ids_[motor],
+        record.time_ns);
 }
 
 can::SendResult ReplayEscBus::send(const can::CanFrame& /*frame*/) noexcept {

@@ -63,6 +63,11 @@ class ReplayEscBus final : public can::CanTransport {
   template <class Message>
   void queue(const Message& message, std::uint8_t node_id, dronecan::TransferIdCounters& ids,
              std::int64_t time_ns);
+  /// The esc.Status motor's ESC sent at time_ns, as `record` has it.
+  void queueStatus(std::size_t motor, const daemon::CycleRecord& record, std::int64_t time_ns);
+  /// A reboot of motor's ESC as the ESC link recognises one (RebootCorroboration.hpp).
+  void queueReboot(std::size_t motor, const daemon::CycleRecord& record);
+  void restartTransferIds(std::size_t motor) noexcept;
 
   can::EscLinkConfig config_;
   std::uint8_t foreign_node_id_;
@@ -73,6 +78,7 @@ class ReplayEscBus final : public can::CanTransport {
   std::array<std::uint32_t, can::kMotorCount> reboots_{};
   std::uint32_t foreign_raw_commands_ = 0;
   std::array<dronecan::TransferIdCounters, can::kMotorCount> motor_ids_{};
+  std::array<std::uint64_t, can::kMotorCount> statuses_since_boot_{};  // esc.Status queued
   dronecan::TransferIdCounters foreign_ids_{};
   can::TransportCounters counters_{};
 };
