@@ -55,7 +55,9 @@ std::string explanation(const EventRecord& reply, std::uint8_t esc_stale_mask) {
     case Reason::kConfigInvalid:
       return "the configuration is invalid";
     case Reason::kForeignMaster:
-      return "another node sends RawCommand on the bus";
+      return "another node sends RawCommand or ArmingStatus on the bus";
+    case Reason::kBusListening:
+      return "listening to the ESC bus for another master first";
     case Reason::kEscErrors:
       return "ESC " + std::to_string(reply.motor) + " reported errors in the last second";
     case Reason::kSetpointTimeout:

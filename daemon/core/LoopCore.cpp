@@ -111,7 +111,8 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& 
       start_ns_(clock.nowNs()),
       controller_(config.controller),
       modes_(config.modes, config.guard != nullptr ? *config.guard : no_guard_),
-      expected_thrust_(config.motors) {}
+      expected_thrust_(config.motors),
+      talking_(config.listen_ns <= 0) {}  // without a listen window the bus is ours from the start
 
 void LoopCore::step() noexcept {
   const std::int64_t now_ns = clock_.nowNs();
@@ -127,6 +128,7 @@ void LoopCore::step() noexcept {
   battery_voltage_v_ = readBatteryVoltageV();  // once a cycle: control, thrust model, record
   runVehicle(now_ns);
   runResume(now_ns);
+  gateSends();
   markStage(observer_, LoopStage::kVehicle);
   runFlightModes(now_ns);
   markStage(observer_, LoopStage::kModes);
@@ -147,6 +149,9 @@ void LoopCore::shutdown() noexcept {
   // Explicit zeros, never silence: an ESC that merely stops hearing from us keeps its last
   // command for its timeout (AM32: 250 ms).
   motor_command_.fill(0);
+  if (!talking_) {
+    return;  // a core that never took the bus leaves it to the master that has it
+  }
   (void)esc_.sendRawCommand(motor_command_);
   sendArmingStatus();
   arming_schedule_.sentAt(now_ns);
@@ -184,6 +189,23 @@ void LoopCore::drainCommands() noexcept {
 void LoopCore::observeEscs(std::int64_t now_ns) noexcept {
   (void)esc_monitor_.observe(esc_, now_ns, sink_);
   can_monitor_.observe(esc_.transportCounters(), now_ns, sink_);
+  listenToTheBus(now_ns);
+}
+
+void LoopCore::listenToTheBus(std::int64_t now_ns) noexcept {
+  const EscObservation& escs = esc_monitor_.last();
+  const std::int64_t window_ns = resume_pending_ ? config_.resume_listen_ns : config_.listen_ns;
+  const std::int64_t quiet_from_ns =
+      escs.foreign_master_heard ? std::max(start_ns_, escs.last_foreign_master_ns) : start_ns_;
+  listening_ = now_ns - quiet_from_ns < window_ns;
+}
+
+void LoopCore::gateSends() noexcept {
+  // Armed, in FAILSAFE or KILLED the core commands the ESCs whatever it hears (two masters fight:
+  // logged). A DISARMED one is silent while it listens, except for the cycle that announces the
+  // change to DISARMED of a core that was talking: its ESCs must hear the zero and DISARMED.
+  talking_ = vehicle_.state() != VehicleState::kDisarmed || !listening_ ||
+             (talking_ && entry_actions_.announce_arming);
 }
 
 void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
@@ -482,6 +504,9 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
 }
 
 void LoopCore::sendRawCommand() noexcept {
+  if (!talking_) {
+    return;  // the zeros owed stay owed until the core talks
+  }
   const can::SendResult result = esc_.sendRawCommand(motor_command_);
   // A second clock read (vDSO): how long after the cycle's start the RawCommand left, which the
   // shell reports and the HIL tests use to judge the schedule from the bus's timestamps.
@@ -497,6 +522,10 @@ void LoopCore::sendRawCommand() noexcept {
 }
 
 void LoopCore::sendBroadcasts(std::int64_t now_ns) noexcept {
+  if (!talking_) {
+    entry_actions_ = {};  // nothing to announce: the ESCs never heard this core
+    return;
+  }
   if (entry_actions_.announce_arming) {
     sendArmingStatus();
     arming_schedule_.sentAt(now_ns);
@@ -526,6 +555,7 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
   record.esc_stale_mask = escs.stale_mask;
   record.esc_error_mask = escs.error_mask;
   record.setpoint_from_stream = setpoint_stream_.streaming();
+  record.bus_listening = !talking_;
   record.command = motor_command_;
   record.esc_rpm = escs.rpm;
   record.setpoint_attitude_wxyz = setpoint.attitude_wxyz;
@@ -601,7 +631,9 @@ VehicleInputs LoopCore::vehicleInputs() const noexcept {
   const EscObservation& escs = esc_monitor_.last();
   return VehicleInputs{.esc_stale_mask = escs.stale_mask,
                        .esc_error_mask = escs.error_mask,
-                       .foreign_master_recent = escs.foreign_master_recent,
+                       .foreign_master_recent =
+                           escs.foreign_master_recent || (listening_ && escs.foreign_master_heard),
+                       .bus_listening = listening_,
                        .imu_ready = imu_.view().status == ImuStatus::kReady};
 }
 

@@ -12,13 +12,15 @@
 //   3. IMU            every sample since the last cycle through the estimator (ImuSource)
 //   4. commands       take up to kMaxCommandsPerCycle from the ring
 //   5. ESC link       esc.poll(now); staleness, reboots, foreign master (EscMonitor); the
-//                     transport's link, error frames and drops (CanMonitor)
+//                     transport's link, error frames and drops (CanMonitor); listen before
+//                     talking: while DISARMED nothing goes out until the bus was quiet (no other
+//                     master) for the listen window
 //   6. vehicle        setpoint stream timeout, operator commands, ESC and IMU failsafe
 //   6a. resume        a pending kResumeInFlight: ARMED in RECOVERY once the arm guard passes
 //   6b. modes         while ARMED, the recovery automaton on the detector's output (FlightModes)
 //   7. motors         the controller by mode (below), zero to an ESC that must see one
-//   8. RawCommand     exactly one per cycle
-//   9. broadcasts     ArmingStatus and NodeStatus, by time
+//   8. RawCommand     exactly one per cycle (none while listening)
+//   9. broadcasts     ArmingStatus and NodeStatus, by time (none while listening)
 //  10. record         one CycleRecord (the events went out as they happened)
 //
 // The motors by state and mode:
@@ -94,6 +96,14 @@ struct LoopCoreConfig {
   double descent_gain_1_s = 8.0;
   /// FAILSAFE in the air: this fraction of the hover thrust, a slow descent [0, 1].
   double failsafe_descent_fraction = 0.9;
+  /// Listen before talking: a DISARMED core sends nothing (no RawCommand, ArmingStatus or
+  /// NodeStatus) until it has heard the bus for this long without another master's RawCommand or
+  /// ArmingStatus, counted from its start or from the latest one; arming waits for it too [ns].
+  /// Longer than a period of the slowest such broadcast (ArmingStatus, at 1 Hz or faster); 0: off.
+  std::int64_t listen_ns = 1'100'000'000;
+  /// The same while a kResumeInFlight waits: in the air every moment counts, and a master that
+  /// keeps the ESCs spinning must command them within their 250 ms timeout (AM32) [ns]; 0: off.
+  std::int64_t resume_listen_ns = 300'000'000;
   /// How long a kResumeInFlight waits for the IMU and the ESCs before it is refused [ns]: a
   /// takeover later than this would catch a vehicle that has fallen too far to be worth it.
   std::int64_t resume_window_ns = 1'000'000'000;
@@ -153,6 +163,10 @@ class LoopCore {
   void readImu(std::int64_t now_ns) noexcept;
   void drainCommands() noexcept;
   void observeEscs(std::int64_t now_ns) noexcept;
+  /// Listen before talking: whether the bus has been quiet for the window (listening_).
+  void listenToTheBus(std::int64_t now_ns) noexcept;
+  /// Whether this cycle's frames go out (talking_), once the vehicle's state is known.
+  void gateSends() noexcept;
   void runVehicle(std::int64_t now_ns) noexcept;
   void runResume(std::int64_t now_ns) noexcept;
   void publishResumeRefused(const Command& resume, Reason reason, std::int64_t now_ns) noexcept;
@@ -214,6 +228,11 @@ class LoopCore {
   /// (eq. 11) integrated from the impact, where level flight had none.
   double descent_m_s_ = 0.0;
   double battery_voltage_v_ = 0.0;  // this cycle's readBatteryVoltageV()
+
+  // Listen before talking (gateSends): the bus not yet heard quiet for the window; this cycle's
+  // frames go out.
+  bool listening_ = false;
+  bool talking_ = false;
 
   ImuStatus imu_status_before_ = ImuStatus::kStarting;
   bool imu_lost_ = false;  // this cycle's update took the IMU from kReady to not ready

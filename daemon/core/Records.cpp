@@ -120,6 +120,8 @@ const char* toString(Reason reason) noexcept {
       return "can_bus_off";
     case Reason::kCanQueueFull:
       return "can_queue_full";
+    case Reason::kBusListening:
+      return "bus_listening";
   }
   return "?";
 }

@@ -80,6 +80,7 @@ enum class Reason : std::uint8_t {
   kCanBusErrors,       ///< error frames: bus errors, controller warnings
   kCanBusOff,          ///< error frames including a bus-off: the controller left the bus
   kCanQueueFull,       ///< the transmit queue was full (ENOBUFS): a saturated bus
+  kBusListening,       ///< not yet heard the ESC bus quiet for the listen window: silent
 };
 
 /// One FIFO sample as the ICM-42688-P driver read it: what qrecover-replay feeds the IMU stage
@@ -115,6 +116,7 @@ struct CycleRecord {
   std::uint8_t esc_stale_mask = 0;        ///< bit i: motor i+1 stale
   std::uint8_t esc_error_mask = 0;        ///< bit i: motor i+1 reported new errors recently
   bool setpoint_from_stream = false;      ///< false: holding level hover (no stream running)
+  bool bus_listening = false;             ///< sent nothing: listening for another master
   std::array<std::int16_t, 4> command{};  ///< RawCommand sent, per motor
   std::array<std::int32_t, 4> esc_rpm{};  ///< last reported, per motor
   /// The setpoint in force: unit quaternion (w, x, y, z), world from body.

@@ -46,6 +46,9 @@ Reason armGuard(const VehicleInputs& inputs, bool shut_down) noexcept {
   if (inputs.foreign_master_recent) {
     return Reason::kForeignMaster;
   }
+  if (inputs.bus_listening) {
+    return Reason::kBusListening;  // a master that has not listened yet may not take the ESCs
+  }
   return Reason::kNone;
 }
 

@@ -6,7 +6,8 @@
 // kCommandRefused reply carrying its request_id. No clock, no I/O: time and observations come in
 // as arguments, so the tables can be proven one row at a time.
 //
-//   DISARMED --arm [IMU ready, all ESCs fresh, no foreign master for 500 ms, not shut down]-->
+//   DISARMED --arm [IMU ready, all ESCs fresh, no foreign master for 500 ms, the ESC bus heard
+//   quiet (listen before talking), not shut down]-->
 //   ARMED ARMED ----setpoint stream timed out / an ESC stale / the IMU lost------------------->
 //   FAILSAFE ARMED, FAILSAFE, KILLED --disarm--> DISARMED any --kill--> KILLED (zero command,
 //   ArmingStatus disarmed); arm refused (kKilled) until disarm ARMED, FAILSAFE, KILLED
@@ -45,6 +46,7 @@ struct VehicleInputs {
   std::uint8_t esc_stale_mask = 0;     ///< bit i: motor i+1 stale
   std::uint8_t esc_error_mask = 0;     ///< bit i: motor i+1 reported new errors recently
   bool foreign_master_recent = false;  ///< another node sent RawCommand within the hold-off
+  bool bus_listening = false;          ///< the ESC bus not yet heard quiet: the loop is silent
   bool imu_ready = false;              ///< IMU running, gyro bias measured, attitude initialised
 };
 

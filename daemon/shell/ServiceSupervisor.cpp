@@ -47,6 +47,9 @@ std::string waitingFor(const CycleRecord& cycle) {
     waiting +=
         (waiting.empty() ? "" : " and ") + std::string("ESC ") + staleList(cycle.esc_stale_mask);
   }
+  if (cycle.bus_listening) {
+    waiting += (waiting.empty() ? "" : " and ") + std::string("a quiet ESC bus (listening)");
+  }
   return waiting;
 }
 

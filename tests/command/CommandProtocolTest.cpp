@@ -215,7 +215,10 @@ TEST(CommandProtocol, FormatsRefusalsWithTheReason) {
             "refused killed: kill is latched: disarm first");
   refused.reason = Reason::kForeignMaster;
   EXPECT_EQ(formatCommandReply(RequestKind::kArm, refused, 0),
-            "refused foreign-master: another node sends RawCommand on the bus");
+            "refused foreign-master: another node sends RawCommand or ArmingStatus on the bus");
+  refused.reason = Reason::kBusListening;
+  EXPECT_EQ(formatCommandReply(RequestKind::kArm, refused, 0),
+            "refused bus-listening: listening to the ESC bus for another master first");
   refused.reason = static_cast<Reason>(200);
   EXPECT_EQ(formatCommandReply(RequestKind::kArm, refused, 0), "refused unknown: reason 200");
 }

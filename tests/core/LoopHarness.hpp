@@ -45,6 +45,17 @@ class ForeignMaster {
   std::uint8_t tid_ = 0;
 };
 
+/// The loop core's settings on the bench: the configuration's, but without the listen window
+/// (the bench's bus is the core's own), unless `listen_first`.
+inline LoopCoreConfig benchCoreConfig(const config::Config& config, bool listen_first) {
+  LoopCoreConfig core = loopCoreConfigFrom(config);
+  if (!listen_first) {
+    core.listen_ns = 0;
+    core.resume_listen_ns = 0;
+  }
+  return core;
+}
+
 /// Imu: ReadyImu (ready from the first cycle) or ModelImu (the real ImuPipeline over the
 /// ICM-42688-P register model); either is built from the configuration.
 template <class Sink, class Imu = ReadyImu>
@@ -53,7 +64,7 @@ class LoopHarness {
   static constexpr std::int64_t kStartNs = 5 * kS;  // not 0: a stamp of 0 means "none"
   static constexpr std::int64_t kPeriodNs = kMs;    // loop.rate_hz 1000
 
-  explicit LoopHarness(const config::Config& config = benchConfig())
+  explicit LoopHarness(const config::Config& config = benchConfig(), bool listen_first = false)
       : config_(config),
         clock_(kStartNs),
         core_port_(bus_.addPort()),
@@ -61,7 +72,7 @@ class LoopHarness {
         escs_{makeEsc(0), makeEsc(1), makeEsc(2), makeEsc(3)},
         foreign_(bus_.addPort()),
         imu_(config),
-        core_(loopCoreConfigFrom(config), clock_, imu_, link_, commands_, sink_) {
+        core_(benchCoreConfig(config, listen_first), clock_, imu_, link_, commands_, sink_) {
     bus_.setTime(clock_.nowNs());
   }
 

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 
+#include "can/dronecan/FrameId.hpp"
 #include "tests/core/CollectingSink.hpp"
 #include "tests/core/LoopHarness.hpp"
 #include "tests/core/ModelImu.hpp"
@@ -122,6 +123,48 @@ TEST(LoopResume, WithRecoveryOffItResumesInNormalFlight) {
   EXPECT_EQ(h.core().mode(), control::FlightMode::kNormal);
   EXPECT_TRUE(h.sink().events(EventKind::kModeChanged).empty());
   EXPECT_GT(h.sink().lastCycle().collective_setpoint_n, 0.0F);
+}
+
+TEST(LoopResume, ListensOnlyBrieflyThenTakesOverAndNeverTalksBefore) {
+  Harness h(benchConfig(), /*listen_first=*/true);
+  h.bus().record(true);
+  ASSERT_TRUE(h.push(resumeCommand()));
+  int cycles = 0;
+  while (h.core().state() == VehicleState::kDisarmed && cycles < 1'000) {
+    h.step();
+    ++cycles;
+  }
+  ASSERT_EQ(h.core().state(), VehicleState::kArmed);
+  // The resume's listen window (300 ms: longer than the ESCs' command timeout), not the 1.1 s
+  // of a start on the ground.
+  EXPECT_EQ(cycles, 301);
+  std::size_t frames_before = 0;
+  for (const can::CanFrame& frame : h.bus().recorded()) {
+    const auto id = dronecan::parseMessageFrameId(frame.id);
+    frames_before += id && id->source_node_id == h.config().can.node_id &&
+                             frame.timestamp_ns < h.clock().nowNs() - kMs
+                         ? 1U
+                         : 0U;
+  }
+  EXPECT_EQ(frames_before, 0U);
+  EXPECT_EQ(h.core().mode(), control::FlightMode::kRecovery);
+}
+
+TEST(LoopResume, RefusedWhenAnotherMasterIsHeardWhileItListens) {
+  Harness h(benchConfig(), /*listen_first=*/true);
+  ASSERT_TRUE(h.push(resumeCommand()));
+  for (int i = 0; i < 1'100; ++i) {
+    if (i % 100 == 0) {
+      h.bus().setTime(h.clock().nowNs());
+      h.foreign().sendRawCommand();
+    }
+    h.step();
+  }
+  EXPECT_EQ(h.core().state(), VehicleState::kDisarmed);
+  const auto refused = h.sink().events(EventKind::kCommandRefused);
+  ASSERT_EQ(refused.size(), 1U);
+  EXPECT_EQ(refused[0].reason, Reason::kForeignMaster);
+  EXPECT_EQ(h.link().counters().raw_commands_sent, 0U);
 }
 
 TEST(LoopResume, ASeededImuIsReadyWithoutTheWindowAtRest) {

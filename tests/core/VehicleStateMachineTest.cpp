@@ -153,6 +153,16 @@ TEST(VehicleStateMachine, ArmGuardsGiveTheirReasons) {
     EXPECT_EQ(sink.events[0].reason, Reason::kForeignMaster);
   }
   {
+    // Listen before talking: a loop that has not heard the bus quiet yet may not take the ESCs.
+    VehicleStateMachine machine;
+    Events sink;
+    machine.handleCommand(command(CommandKind::kArm),
+                          VehicleInputs{.bus_listening = true, .imu_ready = true}, 0, sink);
+    EXPECT_EQ(machine.state(), VehicleState::kDisarmed);
+    ASSERT_EQ(sink.events.size(), 1U);
+    EXPECT_EQ(sink.events[0].reason, Reason::kBusListening);
+  }
+  {
     // Without an attitude nothing may spin: the IMU guard comes first.
     VehicleStateMachine machine;
     Events sink;

@@ -1,6 +1,7 @@
 // Proves that LoopCore::step() allocates nothing: after construction and a warm-up, 100,000
 // steps through every path (arm, setpoints, stream timeout, FAILSAFE, kill, disarm, an ESC
-// reboot, a foreign master, broadcasts) make no call to operator new or malloc. A binary of its
+// reboot, a foreign master and the silence it imposes, broadcasts) make no call to operator new
+// or malloc. A binary of its
 // own because it replaces the global allocation functions (tests/support/AllocationCounter).
 #include <gtest/gtest.h>
 
@@ -23,6 +24,7 @@ class CountingSink final : public OutputSink {
   void publish(const Record& record) noexcept override {
     if (record.kind == Record::Kind::kCycle) {
       ++cycles;
+      listening_cycles += record.cycle.bus_listening ? 1U : 0U;
       last_state = record.cycle.state;
     } else {
       ++events;
@@ -31,6 +33,7 @@ class CountingSink final : public OutputSink {
   }
   std::uint64_t cycles = 0;
   std::uint64_t events = 0;
+  std::uint64_t listening_cycles = 0;  ///< cycles the core sent nothing (listen before talking)
   unsigned states_seen = 0;
   VehicleState last_state = VehicleState::kDisarmed;
 };
@@ -58,14 +61,19 @@ TEST(LoopCoreAlloc, CounterSeesAllocations) {
 TEST(LoopCoreAlloc, HundredThousandStepsAllocateNothing) {
   // With the real IMU stage: the driver reads the register model's FIFO every cycle and the
   // estimator integrates every sample.
-  auto harness = std::make_unique<LoopHarness<CountingSink, ModelImu>>();
+  // The production listen window: the foreign master below silences the disarmed core.
+  auto harness =
+      std::make_unique<LoopHarness<CountingSink, ModelImu>>(benchConfig(), /*listen_first=*/true);
   LoopHarness<CountingSink, ModelImu>& h = *harness;
   int warmup = 0;
-  while (h.core().imu().status != ImuStatus::kReady && warmup < 5000) {
-    h.step();  // warm-up: the sensor brought up and the gyro bias measured
+  while (
+      (h.core().imu().status != ImuStatus::kReady || h.link().counters().raw_commands_sent == 0) &&
+      warmup < 5000) {
+    h.step();  // warm-up: the sensor brought up, the gyro bias measured, the bus heard quiet
     ++warmup;
   }
   ASSERT_EQ(h.core().imu().status, ImuStatus::kReady);
+  const std::uint64_t listened_in_warmup = h.sink().listening_cycles;
 
   constexpr std::int64_t kSteps = 100'000;
   const Counts before = snapshot();
@@ -106,7 +114,13 @@ TEST(LoopCoreAlloc, HundredThousandStepsAllocateNothing) {
   EXPECT_GT(h.sink().events, 0U);
   // Every state was reached, so every path of step() ran inside the measured region.
   EXPECT_EQ(h.sink().states_seen, 0b1111U);
-  EXPECT_EQ(h.link().counters().raw_commands_sent, static_cast<std::uint64_t>(kSteps + warmup));
+  // One RawCommand a cycle, except while it listened: in the warm-up, and ten times for 1.1 s
+  // after the foreign RawCommand (stamped with the bus's time, one period before the cycle that
+  // reads it).
+  const std::uint64_t listened = h.sink().listening_cycles - listened_in_warmup;
+  EXPECT_EQ(listened, 10U * 1'099U);
+  EXPECT_EQ(h.link().counters().raw_commands_sent + h.sink().listening_cycles,
+            static_cast<std::uint64_t>(kSteps + warmup));
   EXPECT_GT(h.core().imu().samples_total, static_cast<std::uint64_t>(kSteps) * 9U / 10U);
 }
 
