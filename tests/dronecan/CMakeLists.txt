@@ -12,6 +12,7 @@ qrecover_add_gtest(dronecan_test
     RawCommandTest.cpp
     ReassemblerFuzzTest.cpp
     ReassemblerTest.cpp
+    ReferenceDecoderTest.cpp
     TailByteTest.cpp
     TransferEncoderTest.cpp
     TransferIdTest.cpp
