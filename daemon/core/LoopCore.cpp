@@ -206,6 +206,7 @@ void LoopCore::gateSends() noexcept {
   // change to DISARMED of a core that was talking: its ESCs must hear the zero and DISARMED.
   talking_ = vehicle_.state() != VehicleState::kDisarmed || !listening_ ||
              (talking_ && entry_actions_.announce_arming);
+  silent_cycles_ += talking_ ? 0U : 1U;
 }
 
 void LoopCore::runVehicle(std::int64_t now_ns) noexcept {

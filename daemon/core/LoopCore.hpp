@@ -151,6 +151,8 @@ class LoopCore {
     return motor_command_;
   }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_; }
+  /// Cycles that sent nothing, listening for another master before talking.
+  [[nodiscard]] std::uint64_t silentCycles() const noexcept { return silent_cycles_; }
   /// From the last cycle's start to its RawCommand's send [ns] (its IMU read and control come
   /// first).
   [[nodiscard]] std::int64_t lastSendOffsetNs() const noexcept { return last_send_offset_ns_; }
@@ -233,6 +235,7 @@ class LoopCore {
   // frames go out.
   bool listening_ = false;
   bool talking_ = false;
+  std::uint64_t silent_cycles_ = 0;
 
   ImuStatus imu_status_before_ = ImuStatus::kStarting;
   bool imu_lost_ = false;  // this cycle's update took the IMU from kReady to not ready

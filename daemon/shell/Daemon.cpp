@@ -292,7 +292,8 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
                  std::to_string(loop.counters().first_deadline_ns) + " ns, lateness last " +
                  std::to_string(loop.counters().last_lateness_ns) + " ns, send offset last " +
                  std::to_string(core.lastSendOffsetNs()) + " ns, max " +
-                 std::to_string(loop.counters().max_lateness_ns) + " ns");
+                 std::to_string(loop.counters().max_lateness_ns) + " ns, silent while listening " +
+                 std::to_string(core.silentCycles()) + " cycles");
   return loop_status.load();
 }
 

@@ -181,6 +181,7 @@ TEST(LoopBus, ListensBeforeItTalksThenTalksOnAQuietBus) {
   h.send(CommandKind::kArm, 1);  // ready IMU, fresh ESCs: only the listening stands in the way
   h.steps(600);                  // up to 1.099 s after its start
   EXPECT_EQ(framesFrom(h, own), 0U);
+  EXPECT_EQ(h.core().silentCycles(), 1'100U);
   const auto refused = h.sink().events(EventKind::kCommandRefused);
   ASSERT_EQ(refused.size(), 1U);
   EXPECT_EQ(refused[0].reason, Reason::kBusListening);

@@ -44,6 +44,7 @@ constexpr std::uint16_t kNodeStatus = qrecover::dronecan::NodeStatus::kDataTypeI
 
 struct DaemonCounters {
   std::uint64_t cycles = 0, late = 0, missed = 0, missed_before_last = 0;
+  std::uint64_t silent = 0;  ///< cycles it listened for another master, sending nothing
   std::int64_t first_deadline_ns = 0, last_lateness_ns = 0, last_send_offset_ns = 0;
 };
 
@@ -66,6 +67,9 @@ DaemonCounters parseCounters(const std::string& log) {
     c.first_deadline_ns = std::stoll(m[1]);
     c.last_lateness_ns = std::stoll(m[2]);
     c.last_send_offset_ns = std::stoll(m[3]);
+  }
+  if (std::regex_search(log, m, std::regex("silent while listening ([0-9]+) cycles"))) {
+    c.silent = std::stoull(m[1]);
   }
   return c;
 }
@@ -233,8 +237,10 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   const auto arming = fromDaemon(frames, kArmingStatus);
   const auto node_status = fromDaemon(frames, kNodeStatus);
 
-  // One RawCommand per cycle, plus the one zero command of the shutdown.
-  EXPECT_EQ(raw.size(), counters.cycles + 1);
+  // One RawCommand per cycle once it talks, plus the one zero command of the shutdown: first it
+  // listened for another master (1.1 s), sending nothing, not even a broadcast.
+  EXPECT_GT(counters.silent, 0U) << daemon_->output();
+  EXPECT_EQ(raw.size(), counters.cycles - counters.silent + 1);
   // The last cycle's command went out (cycles - 1 + the periods missed before it) periods plus
   // that cycle's lateness plus its send offset (the IMU read and the control before the send,
   // milliseconds through CUSE in the VM) after the first deadline, within two periods (the time
@@ -262,7 +268,11 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   // longer than the period (beyond the VM's wake-up jitter, 50 ms here), and
   // the counts of a run this long. A state change sends ArmingStatus (and a
   // health change NodeStatus) at once, in between.
-  const double span_s = static_cast<double>(span_ns) * 1e-9;
+  ASSERT_FALSE(node_status.empty());
+  EXPECT_GE(arming.front().timestamp_ns, raw.front().timestamp_ns);
+  EXPECT_GE(node_status.front().timestamp_ns, raw.front().timestamp_ns);
+  const double span_s =
+      static_cast<double>(raw[raw.size() - 2].timestamp_ns - raw.front().timestamp_ns) * 1e-9;
   EXPECT_LE(maxIntervalS(arming), 0.5 + 0.05);
   EXPECT_LE(maxIntervalS(node_status), 1.0 + 0.05);
   EXPECT_GE(static_cast<double>(arming.size()), 2.0 * span_s - 1.0);
