@@ -13,11 +13,14 @@ enum class CommandKind : std::uint8_t {
   kKill,      ///< immediate zero command and DISARMED; no re-arm until kDisarm
   kSetpoint,  ///< one sample of the attitude-and-thrust setpoint stream
   /// From the shell at start only, never from the socket: the predecessor of this process died
-  /// while the vehicle was armed in flight (its state file under /run says so, written within the
+  /// while the vehicle was ARMED in flight (its state file under /run says so, written within the
   /// last second). Arms straight into RECOVERY as soon as the IMU is ready and every ESC fresh,
   /// within LoopCoreConfig::resume_window_ns; refused after that, or if any operator command
-  /// comes first.
+  /// comes first. The setpoint timeout runs from the resume: no stream, FAILSAFE.
   kResumeInFlight,
+  /// The same for a predecessor that died in FAILSAFE in flight: FAILSAFE again (its level
+  /// descent), never ARMED, since the input it lost has not been seen by the operator.
+  kResumeInFailsafe,
 };
 
 struct Command {

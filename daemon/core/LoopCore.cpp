@@ -200,7 +200,8 @@ void LoopCore::runVehicle(std::int64_t now_ns) noexcept {
 
   for (std::size_t i = 0; i < pending_count_; ++i) {
     const Command& command = pending_[i];
-    if (command.kind == CommandKind::kResumeInFlight) {
+    if (command.kind == CommandKind::kResumeInFlight ||
+        command.kind == CommandKind::kResumeInFailsafe) {
       resume_pending_ = command;  // runResume() tries it now and every cycle until its deadline
       resume_deadline_ns_ = now_ns + config_.resume_window_ns;
       continue;
@@ -289,18 +290,23 @@ void LoopCore::runResume(std::int64_t now_ns) noexcept {
   }
   vehicle_.handleCommand(*resume_pending_, inputs, now_ns, sink_);
   resume_pending_.reset();
-  if (vehicle_.state() != VehicleState::kArmed) {
+  const VehicleState resumed = vehicle_.state();
+  if (resumed != VehicleState::kArmed && resumed != VehicleState::kFailsafe) {
     return;
   }
-  // The arming's entry actions (ArmingStatus now, two zero commands: AM32 stopped on its timeout
-  // and spins again only after them) come from the automaton as for an operator's arm.
-  const EntryActions actions = vehicle_.takeEntryActions();
-  entry_actions_.announce_arming = entry_actions_.announce_arming || actions.announce_arming;
-  if (actions.zero_all_motors) {
-    zero_cycles_owed_.fill(config_.zero_command_cycles);
-  }
-  // In the air: NORMAL afterwards holds level hover, as after a setpoint stream.
+  // The ESCs stopped on their timeout when the old daemon died, and an AM32 spins again only
+  // after ArmingStatus and a zero command: both now, whichever state the vehicle resumed in.
+  (void)vehicle_.takeEntryActions();
+  entry_actions_.announce_arming = true;
+  zero_cycles_owed_.fill(config_.zero_command_cycles);
+  // In the air: FAILSAFE flies its level descent, NORMAL holds level hover.
   flying_ = true;
+  if (resumed == VehicleState::kFailsafe) {
+    return;
+  }
+  // The stream the predecessor flew died with it: without a new one within the setpoint
+  // timeout, FAILSAFE, as for any stream that stopped.
+  setpoint_stream_.resumeAt(now_ns);
   if (config_.recovery_enabled && imu_.view().status == ImuStatus::kReady) {
     publishModeChange(modes_.resume(now_ns), now_ns);
     descent_m_s_ = 0.0;

@@ -15,6 +15,7 @@
 //                     transport's link, error frames and drops (CanMonitor)
 //   6. vehicle        setpoint stream timeout, operator commands, ESC and IMU failsafe
 //   6a. resume        a pending kResumeInFlight: ARMED in RECOVERY once the arm guard passes
+//                     (the setpoint timeout running from then); kResumeInFailsafe: FAILSAFE
 //   6b. modes         while ARMED, the recovery automaton on the detector's output (FlightModes)
 //   7. motors         the controller by mode (below), zero to an ESC that must see one
 //   8. RawCommand     exactly one per cycle
@@ -205,7 +206,7 @@ class LoopCore {
   control::ControlOutput control_{};
   bool controlling_ = false;  // the controller produced this cycle's commands
   bool flying_ = false;       // a setpoint stream has run since arming, or resumed in flight
-  // A kResumeInFlight waiting for the arm guard until resume_deadline_ns_ (runResume).
+  // A resume command waiting for the arm guard until resume_deadline_ns_ (runResume).
   std::optional<Command> resume_pending_;
   std::int64_t resume_deadline_ns_ = 0;
   std::int64_t last_control_ns_ = 0;

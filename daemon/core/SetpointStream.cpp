@@ -51,4 +51,10 @@ bool SetpointStream::expire(std::int64_t now_ns) noexcept {
   return true;
 }
 
+void SetpointStream::resumeAt(std::int64_t now_ns) noexcept {
+  streaming_ = true;
+  current_ = level_hover_;
+  last_sample_ns_ = now_ns;
+}
+
 }  // namespace qrecover::daemon

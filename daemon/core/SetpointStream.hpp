@@ -35,6 +35,11 @@ class SetpointStream {
   /// level hover.
   bool expire(std::int64_t now_ns) noexcept;
 
+  /// A restarted daemon took over a vehicle in flight at `now_ns`: the predecessor's stream is
+  /// taken to have sent its last sample then, holding level hover, so that without a new stream
+  /// it times out (FAILSAFE) as a stream that stopped would.
+  void resumeAt(std::int64_t now_ns) noexcept;
+
   [[nodiscard]] const Setpoint& current() const noexcept { return current_; }
   [[nodiscard]] bool streaming() const noexcept { return streaming_; }
 

@@ -61,7 +61,7 @@ void announceArmingAndZeroMotors(EntryActions& actions) noexcept {
 // whose missing rows mean "ignored in that state". Kept as an aligned table (clang-format off):
 // it is read by column.
 // clang-format off
-constexpr std::array<Rule, 15> kTransitions{{
+constexpr std::array<Rule, 18> kTransitions{{
   // trigger                 from                           outcome               to         reason                 guard
   {Trigger::kArm,            in(kKilled),                   Outcome::kRefuse,     kKilled,   Reason::kKilled,       nullptr},
   {Trigger::kArm,            in(kArmed, kFailsafe),         Outcome::kRefuse,     kArmed,    Reason::kAlreadyArmed, nullptr},
@@ -95,6 +95,10 @@ constexpr std::array<Rule, 15> kTransitions{{
   {Trigger::kResumeInFlight, in(kKilled),                   Outcome::kRefuse,     kKilled,   Reason::kKilled,       nullptr},
   {Trigger::kResumeInFlight, in(kArmed, kFailsafe),         Outcome::kRefuse,     kArmed,    Reason::kAlreadyArmed, nullptr},
   {Trigger::kResumeInFlight, in(kDisarmed),                 Outcome::kTransition, kArmed,    Reason::kResumedInFlight, &armGuard},
+  // A predecessor in FAILSAFE: FAILSAFE again (the level descent), under the same guard.
+  {Trigger::kResumeInFailsafe, in(kKilled),                 Outcome::kRefuse,     kKilled,   Reason::kKilled,       nullptr},
+  {Trigger::kResumeInFailsafe, in(kArmed, kFailsafe),       Outcome::kRefuse,     kArmed,    Reason::kAlreadyArmed, nullptr},
+  {Trigger::kResumeInFailsafe, in(kDisarmed),               Outcome::kTransition, kFailsafe, Reason::kResumedInFlight, &armGuard},
 }};
 // clang-format on
 
@@ -121,8 +125,8 @@ static_assert(statesIndexedByValue(), "kStates must be indexed by VehicleState")
 
 // Every operator command has an answer in every state: no command is silently dropped.
 constexpr bool commandsCoverEveryState() {
-  for (const Trigger trigger :
-       {Trigger::kArm, Trigger::kDisarm, Trigger::kKill, Trigger::kResumeInFlight}) {
+  for (const Trigger trigger : {Trigger::kArm, Trigger::kDisarm, Trigger::kKill,
+                                Trigger::kResumeInFlight, Trigger::kResumeInFailsafe}) {
     for (std::size_t s = 0; s < kStateCount; ++s) {
       bool covered = false;
       for (const Rule& rule : kTransitions) {
@@ -147,6 +151,8 @@ Trigger triggerOf(CommandKind kind) noexcept {
       return Trigger::kKill;
     case CommandKind::kResumeInFlight:
       return Trigger::kResumeInFlight;
+    case CommandKind::kResumeInFailsafe:
+      return Trigger::kResumeInFailsafe;
     case CommandKind::kSetpoint:
       break;
   }
@@ -203,9 +209,10 @@ void VehicleStateMachine::handleCommand(const Command& command, const VehicleInp
   EventRecord reply{
       .time_ns = now_ns,
       .kind = refused == Reason::kNone ? EventKind::kCommandAccepted : EventKind::kCommandRefused,
-      .reason = refused != Reason::kNone              ? refused
-                : trigger == Trigger::kResumeInFlight ? Reason::kResumedInFlight
-                                                      : Reason::kOperator,
+      .reason = refused != Reason::kNone ? refused
+                : trigger == Trigger::kResumeInFlight || trigger == Trigger::kResumeInFailsafe
+                    ? Reason::kResumedInFlight
+                    : Reason::kOperator,
       .from = before,
       .to = state_,
       .motor = 0,

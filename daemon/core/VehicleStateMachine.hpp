@@ -14,6 +14,8 @@
 //   DISARMED --resume in flight [the arm guard]--> ARMED (cause kResumedInFlight; the loop core
 //   then enters RECOVERY): only the shell sends it, at start, when its predecessor died armed in
 //   flight within the last second (docs/OPERATIONS.md)
+//   DISARMED --resume in failsafe [the arm guard]--> FAILSAFE (cause kResumedInFlight): the same
+//   for a predecessor that died in FAILSAFE; a restart never turns FAILSAFE into ARMED
 //
 // FAILSAFE is left only by disarm or kill: a setpoint stream or an ESC that comes back does not
 // re-arm on its own, because the operator has not seen what went wrong. Arm in FAILSAFE is
@@ -32,11 +34,12 @@ enum class Trigger : std::uint8_t {
   kArm,
   kDisarm,
   kKill,
-  kSetpointTimeout,  ///< the setpoint stream, once started, stopped
-  kEscStale,         ///< at least one ESC reports no esc.Status
-  kImuLost,          ///< the IMU stopped delivering samples (the driver is resetting it)
-  kShutdown,         ///< SIGTERM/SIGINT: LoopCore::shutdown()
-  kResumeInFlight,   ///< the shell's start-up command: the predecessor died armed in flight
+  kSetpointTimeout,   ///< the setpoint stream, once started, stopped
+  kEscStale,          ///< at least one ESC reports no esc.Status
+  kImuLost,           ///< the IMU stopped delivering samples (the driver is resetting it)
+  kShutdown,          ///< SIGTERM/SIGINT: LoopCore::shutdown()
+  kResumeInFlight,    ///< the shell's start-up command: the predecessor died armed in flight
+  kResumeInFailsafe,  ///< the same, the predecessor in FAILSAFE
   kCount,
 };
 
@@ -116,7 +119,7 @@ class VehicleStateMachine {
   [[nodiscard]] static const TransitionRule* findRule(Trigger trigger, VehicleState state) noexcept;
   [[nodiscard]] static const StateRule& stateRule(VehicleState state) noexcept;
 
-  /// What would keep `kArm` (or `kResumeInFlight`) from arming now: Reason::kNone if nothing.
+  /// What would keep `kArm` (or a resume) from arming now: Reason::kNone if nothing.
   /// The loop core asks before it retries a pending resume, so that waiting for the IMU and the
   /// ESCs does not publish a refusal every cycle.
   [[nodiscard]] Reason armBlockedBy(const VehicleInputs& inputs) const noexcept;

@@ -182,7 +182,8 @@ void FakeLoop::handle(const Command& command) {
       state_ = VehicleState::kKilled;
       break;
     case CommandKind::kSetpoint:
-    case CommandKind::kResumeInFlight:  // only the daemon's own start sends it
+    case CommandKind::kResumeInFlight:  // only the daemon's own start sends these
+    case CommandKind::kResumeInFailsafe:
       break;
   }
   reply.to = state_;

@@ -1,7 +1,7 @@
 // The in-flight resume (CommandKind::kResumeInFlight): what a daemon restarted by systemd does when
 // its predecessor died armed in flight. It waits for the IMU and the ESCs, arms straight into
-// RECOVERY, gives every ESC its zero command first, and never arms after its window or against
-// an operator's command.
+// RECOVERY (FAILSAFE for a predecessor in FAILSAFE), gives every ESC its zero command first,
+// starts the setpoint timeout, and never arms after its window or against an operator's command.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -65,13 +65,76 @@ TEST(LoopResume, WaitsForTheEscsThenArmsStraightIntoRecovery) {
   }
   EXPECT_GT(h.sink().lastCycle().collective_setpoint_n, 0.0F);
   // Level and still (ReadyImu): the target set is reached, and NORMAL then holds level hover
-  // under control rather than idling as on the ground.
-  h.steps(200);
+  // under control rather than idling as on the ground (until the setpoint timeout, below).
+  h.steps(150);
   EXPECT_EQ(h.core().mode(), control::FlightMode::kNormal);
   EXPECT_EQ(h.core().state(), VehicleState::kArmed);
   EXPECT_GT(h.sink().lastCycle().collective_setpoint_n, 0.0F);
   for (std::size_t motor = 0; motor < 4; ++motor) {
     EXPECT_TRUE(h.esc(motor).spinning()) << motor;
+  }
+}
+
+// The predecessor's stream died with it: a resumed vehicle that gets no new stream times out
+// into FAILSAFE after command.setpoint_timeout_ms, as a stream that stopped would; one that
+// gets a stream flies on.
+TEST(LoopResume, WithoutANewStreamTheSetpointTimeoutEndsInFailsafe) {
+  Harness h;
+  const std::int64_t timeout_ms = benchConfig().command.setpoint_timeout_ms;
+  ASSERT_TRUE(h.push(resumeCommand()));
+  h.step();
+  ASSERT_EQ(h.core().state(), VehicleState::kArmed);
+  h.steps(static_cast<int>(timeout_ms) - 1);
+  EXPECT_EQ(h.core().state(), VehicleState::kArmed) << "within the timeout of the resume";
+  h.steps(2);
+  EXPECT_EQ(h.core().state(), VehicleState::kFailsafe);
+  const auto timeouts = h.sink().events(EventKind::kSetpointTimeout);
+  ASSERT_EQ(timeouts.size(), 1U);
+  const auto changes = stateChanges(h);
+  ASSERT_EQ(changes.size(), 2U);
+  EXPECT_EQ(changes[1].to, VehicleState::kFailsafe);
+  EXPECT_EQ(changes[1].reason, Reason::kSetpointTimeout);
+  // FAILSAFE in the air: the level descent at 0.9 of the hover thrust, not idle.
+  h.steps(5);
+  EXPECT_NEAR(h.sink().lastCycle().collective_setpoint_n, 0.9 * 0.536 * 9.80665, 0.01);
+
+  Harness streamed;
+  ASSERT_TRUE(streamed.push(resumeCommand()));
+  for (int ms = 0; ms < 3 * timeout_ms; ++ms) {
+    if (ms % 20 == 0) {
+      ASSERT_TRUE(streamed.push(
+          Command{.kind = CommandKind::kSetpoint, .request_id = 9, .collective_thrust = 0.08F}));
+    }
+    streamed.step();
+  }
+  EXPECT_EQ(streamed.core().state(), VehicleState::kArmed) << "the operator's new stream";
+  EXPECT_TRUE(streamed.sink().events(EventKind::kSetpointTimeout).empty());
+}
+
+// A predecessor that died in FAILSAFE: its successor flies FAILSAFE's level descent, never ARMED,
+// after the zero commands the stopped ESCs need.
+TEST(LoopResume, AFailsafePredecessorResumesInFailsafe) {
+  Harness h;
+  ASSERT_TRUE(h.push(Command{.kind = CommandKind::kResumeInFailsafe, .request_id = 0}));
+  h.steps(3);
+  ASSERT_EQ(h.core().state(), VehicleState::kFailsafe);
+  const auto changes = stateChanges(h);
+  ASSERT_EQ(changes.size(), 1U);
+  EXPECT_EQ(changes[0].from, VehicleState::kDisarmed);
+  EXPECT_EQ(changes[0].reason, Reason::kResumedInFlight);
+  EXPECT_TRUE(h.sink().events(EventKind::kModeChanged).empty()) << "no RECOVERY in FAILSAFE";
+  const auto& first = h.sink().cycles().front();
+  EXPECT_EQ(first.command, (std::array<std::int16_t, 4>{})) << "a zero command first";
+  h.steps(1000);
+  EXPECT_EQ(h.core().state(), VehicleState::kFailsafe);
+  EXPECT_NEAR(h.sink().lastCycle().collective_setpoint_n, 0.9 * 0.536 * 9.80665, 0.01);
+  for (std::size_t motor = 0; motor < 4; ++motor) {
+    EXPECT_TRUE(h.esc(motor).armed()) << motor;
+    EXPECT_TRUE(h.esc(motor).spinning()) << motor;
+    EXPECT_EQ(h.esc(motor).ignoredCommands(), 0U) << motor;
+  }
+  for (const CycleRecord& cycle : h.sink().cycles()) {
+    EXPECT_NE(cycle.state, VehicleState::kArmed) << cycle.cycle;
   }
 }
 

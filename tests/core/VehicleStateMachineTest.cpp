@@ -52,8 +52,8 @@ VehicleStateMachine machineIn(VehicleState state) {
 }
 
 TEST(VehicleStateMachine, EveryCommandHasARuleInEveryState) {
-  for (const Trigger trigger :
-       {Trigger::kArm, Trigger::kDisarm, Trigger::kKill, Trigger::kResumeInFlight}) {
+  for (const Trigger trigger : {Trigger::kArm, Trigger::kDisarm, Trigger::kKill,
+                                Trigger::kResumeInFlight, Trigger::kResumeInFailsafe}) {
     for (const VehicleState state : kStates) {
       EXPECT_NE(VehicleStateMachine::findRule(trigger, state), nullptr)
           << static_cast<int>(trigger) << " in " << toString(state);
@@ -315,6 +315,31 @@ TEST(VehicleStateMachine, ResumeInFlightArmsOnlyFromDisarmedThroughTheArmGuard) 
   EXPECT_EQ(machine.armBlockedBy(kHealthy), Reason::kShutdown);
   machine.handleCommand(command(CommandKind::kResumeInFlight), kHealthy, 1, sink);
   EXPECT_EQ(machine.state(), VehicleState::kDisarmed);
+}
+
+// A restart never turns FAILSAFE into ARMED: the FAILSAFE resume enters FAILSAFE, through the
+// same guard, from DISARMED only.
+TEST(VehicleStateMachine, ResumeInFailsafeEntersFailsafeOnlyFromDisarmed) {
+  Events sink;
+  VehicleStateMachine machine;
+  machine.handleCommand(command(CommandKind::kResumeInFailsafe), VehicleInputs{}, 1, sink);
+  EXPECT_EQ(machine.state(), VehicleState::kDisarmed);
+  EXPECT_EQ(sink.events.back().reason, Reason::kImuNotReady);
+  machine.handleCommand(command(CommandKind::kResumeInFailsafe), kHealthy, 2, sink);
+  EXPECT_EQ(machine.state(), VehicleState::kFailsafe);
+  ASSERT_GE(sink.events.size(), 2U);
+  const EventRecord& change = sink.events[sink.events.size() - 2];
+  EXPECT_EQ(change.kind, EventKind::kStateChanged);
+  EXPECT_EQ(change.to, VehicleState::kFailsafe);
+  EXPECT_EQ(change.reason, Reason::kResumedInFlight);
+  EXPECT_EQ(sink.events.back().reason, Reason::kResumedInFlight);
+  for (const VehicleState from :
+       {VehicleState::kArmed, VehicleState::kFailsafe, VehicleState::kKilled}) {
+    VehicleStateMachine other = machineIn(from);
+    other.handleCommand(command(CommandKind::kResumeInFailsafe), kHealthy, 3, sink);
+    EXPECT_EQ(other.state(), from) << toString(from);
+    EXPECT_EQ(sink.events.back().kind, EventKind::kCommandRefused) << toString(from);
+  }
 }
 
 }  // namespace
