@@ -73,43 +73,27 @@ sigset_t blockStopSignals() {
   return set;
 }
 
-// $RUNTIME_DIRECTORY/flight-state (systemd's RuntimeDirectory=qrecoverd), "" outside systemd:
-// only a service restarted by systemd resumes in flight.
-std::string flightStatePath() {
+// $RUNTIME_DIRECTORY (systemd's RuntimeDirectory=qrecoverd), "" outside systemd: only a service
+// restarted by systemd resumes in flight.
+std::string runtimeDirectory() {
   const char* directories = std::getenv("RUNTIME_DIRECTORY");
   if (directories == nullptr || *directories == '\0') {
     return "";
   }
-  const std::string first = std::string(directories).substr(0, std::string(directories).find(':'));
-  return first + "/flight-state";
+  return std::string(directories).substr(0, std::string(directories).find(':'));
 }
 
 // The predecessor's state file, read (and removed: it is used once) before anything slow.
-std::optional<FlightState> takePredecessorFlightState(const std::string& path,
-                                                      std::int64_t max_age_ns) {
-  if (path.empty()) {
-    return std::nullopt;
+ResumeDecision decideResume(const std::string& directory, std::int64_t max_age_ns) {
+  if (directory.empty()) {
+    return {};
   }
-  std::optional<FlightState> state = readFlightState(path);
-  std::remove(path.c_str());
-  if (!state) {
-    return std::nullopt;
+  ResumeDecision decision = takePredecessorFlightState(
+      directory + "/flight-state", directory + "/resumed", monotonicNowNs(), max_age_ns);
+  if (!decision.message.empty()) {
+    logMessage(decision.priority, decision.message);
   }
-  const std::int64_t age_ns = monotonicNowNs() - state->written_ns;
-  if (!resumesInFlight(state, monotonicNowNs(), max_age_ns)) {
-    logMessage(LOG_NOTICE, std::string("found the state file of a daemon that was ") +
-                               toString(state->state) + ", written " +
-                               std::to_string(age_ns / 1'000'000) +
-                               " ms ago: not resuming (only within " +
-                               std::to_string(max_age_ns / 1'000'000) + " ms and armed in flight)");
-    return std::nullopt;
-  }
-  logMessage(LOG_WARNING, std::string("the previous daemon died armed in flight (") +
-                              toString(state->state) + ", " + control::toString(state->mode) +
-                              ", " + std::to_string(age_ns / 1'000'000) +
-                              " ms ago): resuming armed in RECOVERY once the IMU and the ESCs "
-                              "are up");
-  return state;
+  return decision;
 }
 
 }  // namespace
@@ -121,18 +105,20 @@ struct FileCloser {
 int runDaemon(const config::Config& config, const DaemonOptions& options) {
   const TestFaults& faults = options.faults;
   const sigset_t stop_signals = blockStopSignals();
-  const std::string flight_state_path = flightStatePath();
+  const std::string runtime_directory = runtimeDirectory();
   const std::int64_t resume_within_ns =
       options.test_resume_within_ns > 0 ? options.test_resume_within_ns : kFlightStateMaxAgeNs;
-  const std::optional<FlightState> resume =
-      takePredecessorFlightState(flight_state_path, resume_within_ns);
-  ServiceSupervisor supervisor({.flight_state_path = flight_state_path});
+  const ResumeDecision decision = decideResume(runtime_directory, resume_within_ns);
+  const std::optional<FlightState>& resume = decision.state;
+  LoopCoreConfig core_config = loopCoreConfigFrom(config);
+  core_config.resume_window_ns = resume_within_ns;
+  ServiceSupervisor supervisor(
+      {.flight_state_path = runtime_directory.empty() ? "" : runtime_directory + "/flight-state",
+       .hover_thrust_n = core_config.hover_thrust_n});
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
   // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
   // or another airframe than this config, and the daemon does not start (it could not arm).
   // Checked first, before any device is opened.
-  LoopCoreConfig core_config = loopCoreConfigFrom(config);
-  core_config.resume_window_ns = resume_within_ns;
   RecoveryGuardLoad guard;
   if (config.recovery.enabled) {
     guard = loadRecoveryGuard(config, options.config_path);
@@ -200,7 +186,7 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   MonotonicClock clock;
   LoopCore core(core_config, clock, imu, esc, commands, sink);
   if (resume) {
-    (void)commands.tryPush(Command{.kind = CommandKind::kResumeInFlight});
+    (void)commands.tryPush(Command{.kind = decision.command});
   }
 
   const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;

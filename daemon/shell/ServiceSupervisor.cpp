@@ -5,7 +5,6 @@
 
 #include <cstdio>
 
-#include "daemon/shell/FlightStateFile.hpp"
 #include "daemon/shell/JournalLogger.hpp"
 #include "daemon/shell/MonotonicClock.hpp"
 
@@ -62,7 +61,7 @@ std::string statusLine(const CycleRecord& cycle, const LoopProgress& progress,
 }
 
 ServiceSupervisor::ServiceSupervisor(ServiceSupervisorOptions options)
-    : options_(std::move(options)) {
+    : options_(std::move(options)), evidence_(options_.hover_thrust_n) {
   std::uint64_t usec = 0;
   if (sd_watchdog_enabled(0, &usec) > 0) {
     watchdog_usec_ = usec;
@@ -166,7 +165,7 @@ void ServiceSupervisor::updateFlightState(const std::optional<CycleRecord>& late
   if (options_.flight_state_path.empty() || !latest) {
     return;
   }
-  if (!armedInFlight(*latest)) {
+  if (!evidence_.update(*latest)) {
     if (flight_state_written_) {
       std::remove(options_.flight_state_path.c_str());
       flight_state_written_ = false;

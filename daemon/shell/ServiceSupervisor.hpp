@@ -13,8 +13,9 @@
 //    periods per cycle it ran. A stalled loop is not fed; systemd kills and restarts the service.
 //    During start-up, before the loop runs, the watchdog is fed unconditionally (TimeoutStartSec=
 //    bounds start-up instead).
-//  - The flight-state file (FlightStateFile.hpp) at 20 Hz while the vehicle is armed in flight,
-//    from records the loop produced since the last write; removed otherwise and at stop().
+//  - The flight-state file (FlightStateFile.hpp) at 20 Hz while the vehicle is armed in flight
+//    (FlightEvidence: the vehicle's own evidence, not a setpoint stream), from records the loop
+//    produced since the last write; removed otherwise and at stop().
 // Without systemd (no NOTIFY_SOCKET) the notify calls do nothing; the state file is written only
 // where a path is given.
 #include <chrono>
@@ -27,6 +28,7 @@
 #include <thread>
 
 #include "daemon/core/Records.hpp"
+#include "daemon/shell/FlightStateFile.hpp"
 
 namespace qrecover::daemon {
 
@@ -65,6 +67,8 @@ class LoopHealthCheck {
 struct ServiceSupervisorOptions {
   /// Where the flight-state file goes ("" = nowhere): $RUNTIME_DIRECTORY/flight-state.
   std::string flight_state_path;
+  /// The collective that holds the vehicle up, m g [N]: FlightEvidence's scale.
+  double hover_thrust_n = 0.0;
   std::chrono::milliseconds tick{50};  ///< the thread's period; the state file's rate
   std::chrono::milliseconds status_period{1000};
 };
@@ -111,6 +115,7 @@ class ServiceSupervisor {
   std::chrono::steady_clock::time_point next_status_{};
   LoopProgress status_progress_{};
   std::chrono::steady_clock::time_point status_time_{};
+  FlightEvidence evidence_;
   std::uint64_t written_cycle_ = 0;
   bool flight_state_written_ = false;
   std::string last_write_error_;
