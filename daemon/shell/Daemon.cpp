@@ -7,8 +7,10 @@
 
 #include <array>
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,13 +64,17 @@ RealtimeOptions realtimeOptionsFrom(const config::Config& config) {
   return options;
 }
 
-// SIGTERM and SIGINT are blocked in every thread and taken by sigwait on
-// the main thread: no handler runs inside the loop.
+// SIGTERM, SIGINT and SIGHUP (a closed terminal, a `kill -HUP`) are blocked in every thread and
+// taken by sigwait on the main thread: no handler runs inside the loop, and each ends it with
+// zeros, then DISARMED. SIGPIPE is ignored: a write to a closed pipe or socket (stderr, a
+// command client gone) fails with EPIPE instead of killing the flight daemon.
 sigset_t blockStopSignals() {
+  std::signal(SIGPIPE, SIG_IGN);
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   return set;
 }
@@ -257,6 +263,8 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
+  logMessage(LOG_INFO, std::string("stopping on SIG") + sigabbrev_np(signal_number) +
+                           ": zero commands, then DISARMED");
   supervisor.stopping();
   stop.store(true);
   loop_thread.join();

@@ -4,14 +4,18 @@
 // exact accounting; timing in the VM is poor, so no latency is judged here.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -278,6 +282,89 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   EXPECT_GT(arming.back().timestamp_ns, raw.back().timestamp_ns);
   // While armed the command was not zero (idle), so the ESCs were commanded.
   EXPECT_TRUE(std::any_of(raw.begin(), raw.end(), [](const CanFrame& f) { return !allZero(f); }));
+}
+
+// The end of a stop on the bus: the daemon was spinning the motors, its last RawCommand is all
+// zeros and its last ArmingStatus, after it, DISARMED.
+void expectZerosThenDisarmed(const std::vector<CanFrame>& frames) {
+  const auto raw = fromDaemon(frames, kRawCommand);
+  const auto arming = fromDaemon(frames, kArmingStatus);
+  ASSERT_GT(raw.size(), 10U);
+  ASSERT_FALSE(arming.empty());
+  EXPECT_FALSE(allZero(raw.front())) << "armed at idle until the signal";
+  EXPECT_TRUE(allZero(raw.back())) << "the last RawCommand is all zeros";
+  EXPECT_NE(arming.back().data[0], qrecover::dronecan::ArmingStatus::kStatusFullyArmed)
+      << "the last ArmingStatus is DISARMED";
+  EXPECT_GT(arming.back().timestamp_ns, raw.back().timestamp_ns) << "DISARMED after the zeros";
+}
+
+// SIGHUP (a closed terminal, `kill -HUP`) stops the daemon as SIGTERM does, not by the default
+// action that kills it with the motors turning until the ESCs time out.
+TEST_F(DaemonOnVcan, SighupStopsItWithZerosThenDisarmed) {
+  startEmulator();
+  startDaemon();
+  armWhenEscsFresh();
+  BusCapture capture(interface_);
+  std::this_thread::sleep_for(500ms);
+  daemon_->signal(SIGHUP);
+  const auto exit_status = daemon_->wait(10s);
+  std::this_thread::sleep_for(100ms);
+  capture.stop();
+  ASSERT_TRUE(exit_status.has_value()) << "qrecoverd did not stop on SIGHUP";
+  EXPECT_EQ(*exit_status, 0) << daemon_->output();
+  EXPECT_NE(daemon_->output().find("stopping on SIGHUP"), std::string::npos) << daemon_->output();
+  ASSERT_EQ(capture.drops(), 0U);
+  expectZerosThenDisarmed(capture.frames());
+}
+
+// Its stderr a pipe whose reader went away (a terminal closed, `qrecoverd | head`): the next log
+// line's write fails with EPIPE instead of killing the daemon by SIGPIPE.
+TEST_F(DaemonOnVcan, AWriteToAClosedPipeDoesNotKillIt) {
+  startEmulator();
+  int out[2];
+  ASSERT_EQ(::pipe(out), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(out[1], STDOUT_FILENO);
+    ::dup2(out[1], STDERR_FILENO);
+    ::close(out[0]);
+    ::close(out[1]);
+    ::execl(QRECOVERD_PATH, QRECOVERD_PATH, "--config", config_.c_str(), nullptr);
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  std::string seen;
+  std::array<char, 512> chunk{};
+  while (seen.find("running on") == std::string::npos) {
+    const ssize_t n = ::read(out[0], chunk.data(), chunk.size());
+    ASSERT_GT(n, 0) << seen;
+    seen.append(chunk.data(), static_cast<std::size_t>(n));
+  }
+  ::close(out[0]);     // every later line of the daemon goes into a pipe nobody reads
+  armWhenEscsFresh();  // its state_changed line is written to stderr
+  BusCapture capture(interface_);
+  std::this_thread::sleep_for(500ms);
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0)
+      << "qrecoverd died: " << (WIFSIGNALED(status) ? strsignal(WTERMSIG(status)) : "exited");
+  ::kill(pid, SIGTERM);
+  std::optional<int> exit_status;
+  for (int waited = 0; waited < 100 && !exit_status; ++waited) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    } else {
+      std::this_thread::sleep_for(100ms);
+    }
+  }
+  if (!exit_status) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+  }
+  capture.stop();
+  ASSERT_TRUE(exit_status.has_value()) << "qrecoverd did not stop on SIGTERM";
+  EXPECT_EQ(*exit_status, 0);
+  expectZerosThenDisarmed(capture.frames());
 }
 
 TEST_F(DaemonOnVcan, EscsStopWithin250msOfADeadDaemon) {
