@@ -11,6 +11,8 @@
 #include <cstring>
 #include <vector>
 
+#include "control/GuardTableFormat.hpp"
+
 namespace qrecover::daemon {
 namespace {
 
@@ -34,15 +36,10 @@ constexpr std::array<control::FlightMode, control::kFlightModeCount> kModes{
     control::FlightMode::kNormal, control::FlightMode::kCollision, control::FlightMode::kIdling,
     control::FlightMode::kRecovery};
 
-// FNV-1a, 64 bit: catches a torn or hand-edited file; not a signature (the directory's owner is
-// the only writer, and the open checks that).
-std::uint64_t fnv1a64(std::string_view bytes) noexcept {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (const char c : bytes) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
+// FNV-1a (the guard table's): catches a torn or hand-edited file; not a signature (the
+// directory's owner is the only writer, and the open checks that).
+std::uint64_t checksumOf(std::string_view bytes) noexcept {
+  return control::fnv1a64(bytes.data(), bytes.size());
 }
 
 double norm(const std::array<double, 4>& q) noexcept {
@@ -51,7 +48,8 @@ double norm(const std::array<double, 4>& q) noexcept {
 
 bool motionSeen(const CycleRecord& cycle) noexcept {
   const auto magnitude = [](const std::array<float, 3>& v) {
-    const double x = v[0], y = v[1], z = v[2];
+    const auto x = static_cast<double>(v[0]), y = static_cast<double>(v[1]),
+               z = static_cast<double>(v[2]);
     return std::sqrt(x * x + y * y + z * z);
   };
   return magnitude(cycle.rate_rad_s) >= FlightEvidence::kMovingRateRadS ||
@@ -150,7 +148,7 @@ const char* implausibility(const FlightState& state) noexcept {
 bool FlightEvidence::update(const CycleRecord& cycle) noexcept {
   const bool armed = cycle.state == VehicleState::kArmed || cycle.state == VehicleState::kFailsafe;
   const bool near_hover =
-      double{cycle.collective_setpoint_n} >= kAirborneThrustFraction * hover_thrust_n_;
+      static_cast<double>(cycle.collective_setpoint_n) >= kAirborneThrustFraction * hover_thrust_n_;
   if (!armed) {
     in_flight_ = false;
   } else if (cycle.mode != control::FlightMode::kNormal) {
@@ -169,10 +167,10 @@ FlightState flightStateOf(const CycleRecord& cycle, std::int64_t now_ns) noexcep
   state.state = cycle.state;
   state.mode = cycle.mode;
   for (std::size_t i = 0; i < 4; ++i) {
-    state.attitude_wxyz[i] = double{cycle.attitude_wxyz[i]};
+    state.attitude_wxyz[i] = static_cast<double>(cycle.attitude_wxyz[i]);
   }
   for (std::size_t i = 0; i < 3; ++i) {
-    state.gyro_bias_rad_s[i] = double{cycle.gyro_bias_rad_s[i]};
+    state.gyro_bias_rad_s[i] = static_cast<double>(cycle.gyro_bias_rad_s[i]);
   }
   return state;
 }
@@ -185,16 +183,17 @@ std::string formatFlightState(const FlightState& state) {
   char number[32];
   body += "attitude_wxyz";
   for (const double v : state.attitude_wxyz) {
-    std::snprintf(number, sizeof number, " %.9g", v);
+    std::snprintf(number, sizeof number, " %.17g", v);
     body += number;
   }
   body += "\ngyro_bias_rad_s";
   for (const double v : state.gyro_bias_rad_s) {
-    std::snprintf(number, sizeof number, " %.9g", v);
+    std::snprintf(number, sizeof number, " %.17g", v);
     body += number;
   }
   body += '\n';
-  std::snprintf(number, sizeof number, "%016llx", static_cast<unsigned long long>(fnv1a64(body)));
+  std::snprintf(number, sizeof number, "%016llx",
+                static_cast<unsigned long long>(checksumOf(body)));
   return body + std::string(kChecksumKey) + ' ' + number + "\nend\n";  // a cut file lacks "end"
 }
 
@@ -220,7 +219,7 @@ std::optional<FlightState> parseFlightState(std::string_view text, std::string* 
       std::from_chars(checksum_fields[1].data(),
                       checksum_fields[1].data() + checksum_fields[1].size(), checksum[0], 16)
               .ptr != checksum_fields[1].data() + 16 ||
-      checksum[0] != fnv1a64(body)) {
+      checksum[0] != checksumOf(body)) {
     return fail(why, "its checksum is wrong");
   }
   FlightState state;

@@ -1,6 +1,6 @@
 # libFuzzer targets for every parser of outside input (-DQRECOVER_FUZZ=ON, clang): the
-# configuration, the DroneCAN receive path, the IMU's FIFO, the guard table and the command
-# socket. tools/fuzz builds them and runs each for a bounded time from its seed corpus
+# configuration, the DroneCAN receive path, the IMU's FIFO, the guard table, the command
+# socket and the flight-state file a restarted daemon reads. tools/fuzz builds them and runs each for a bounded time from its seed corpus
 # (corpus/<target>/); a crash it finds becomes a regression input in regressions/<target>/, which
 # the fuzz run replays first.
 add_custom_target(fuzz_targets)
@@ -19,3 +19,4 @@ qrecover_add_fuzzer(fuzz_dronecan_rx LIBS qrecover_esc_link qrecover_can_memory)
 qrecover_add_fuzzer(fuzz_imu_fifo LIBS qrecover_spi qrecover_emu_imu)
 qrecover_add_fuzzer(fuzz_guard_table LIBS qrecover_control)
 qrecover_add_fuzzer(fuzz_command LIBS qrecover_command)
+qrecover_add_fuzzer(fuzz_flight_state LIBS qrecover_flight_state)
