@@ -109,8 +109,16 @@ Flight fly(const config::Config& base, int axis, double tilt_rad, double rate_ra
   return flight;
 }
 
+// The resume is the test's way into RECOVERY, with no setpoint stream behind it: its setpoint
+// timeout (which would end a real takeover in FAILSAFE) is put beyond the horizon.
+config::Config falsificationConfig() {
+  config::Config config = config::defaults();
+  config.command.setpoint_timeout_ms = 5000;
+  return config;
+}
+
 TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetThroughTheLoopCore) {
-  const config::Config config = config::defaults();
+  const config::Config config = falsificationConfig();
   const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
   ASSERT_TRUE(guard.table) << guard.error;
   const control::GuardTable& table = *guard.table;
@@ -164,7 +172,7 @@ TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetThroughTheLoopCo
 // The converse, so that the check above can fail: a state well outside the set (upside down and
 // turning away from level) is not captured within 0.3 s by the same loop core.
 TEST(GuardFalsification, AStateFarOutsideTheSetIsNotCaptured) {
-  const config::Config config = config::defaults();
+  const config::Config config = falsificationConfig();
   const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
   ASSERT_TRUE(guard.table) << guard.error;
   const double th = 150.0 * kDeg;
@@ -179,7 +187,7 @@ TEST(GuardFalsification, AStateFarOutsideTheSetIsNotCaptured) {
 // acceleration, far beyond the set's 30 % torque error) misses the target from some states inside
 // the set: the falsification flights see the difference between a true and a false set.
 TEST(GuardFalsification, AVehicleFarWeakerThanTheSetAssumesMissesFromSomeStatesInsideIt) {
-  const config::Config config = config::defaults();
+  const config::Config config = falsificationConfig();
   const daemon::RecoveryGuardLoad guard = daemon::loadRecoveryGuard(config, {});
   ASSERT_TRUE(guard.table) << guard.error;
   std::mt19937_64 rng(7);
