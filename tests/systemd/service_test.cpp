@@ -21,6 +21,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -228,6 +229,45 @@ class ServiceUnderSystemd : public ::testing::Test {
     ASSERT_EQ(sh(std::string("chown qrecoverd ") + kSpidev).status, 0);
   }
 
+  // The IMU of a vehicle in flight: held still where it starts (50 m up) for `hold_s`, long
+  // enough for the first daemon to measure its gyro bias, then released into a hover at the
+  // hover command, turning about its vertical at 45 deg/s: airborne evidence (FlightEvidence)
+  // for as long as the test runs, and no ground to fall onto. Its motors hold the hover command
+  // whatever the daemon sends (its own ESCs are on a bus of their own).
+  void startImuInFlight(int hold_s) {
+    const std::string scenario = (dir_ / "hover-turning.toml").string();
+    std::ofstream(scenario) << "[run]\nmode = \"free\"\nduration_s = 900.0\nhover_command = true\n"
+                            << "[initial]\nposition_m = [0.0, 0.0, -50.0]\n"
+                            << "rate_deg_s = [0.0, 0.0, 45.0]\n"
+                            // Nothing to hit and one RK4 step per sample: the emulator's CUSE
+                            // thread shares the daemon's CPU, and the VM emulates it in software.
+                            << "[scene]\nground = false\n[physics]\nmax_substep_s = 0.001\n"
+                            // Without the rotors' vibration the held vehicle is at rest for the
+                            // gyro bias window, as one on the ground with its motors off.
+                            << "[imu]\nvibration_m_s2 = 0.0\n";
+    imu_ = std::make_unique<Subprocess>(
+        std::vector<std::string>{QRECOVER_EMU_PATH, "--config", "/etc/qrecover/qrecoverd.toml",
+                                 "--interface", "vcsdimu0", "--scenario", scenario, "--open-loop",
+                                 "--hold", std::to_string(hold_s), "--duration", "900"},
+        (dir_ / "emu-imu.log").string());
+    ASSERT_TRUE(imu_->waitForOutput("ready on", 60s)) << imu_->output();
+    imu_started_ = std::chrono::steady_clock::now();
+    ASSERT_EQ(sh(std::string("chown qrecoverd ") + kSpidev).status, 0);
+  }
+
+  // Waits until the daemon's state file shows it in flight with `state` (the service thread
+  // writes it only on the vehicle's own evidence).
+  static bool waitForFlightState(const std::string& state, std::chrono::seconds timeout) {
+    return waitFor(
+        [&] {
+          std::ifstream file(kFlightState);
+          std::stringstream text;
+          text << file.rdbuf();
+          return text.str().find("\nstate " + state + "\n") != std::string::npos;
+        },
+        timeout);
+  }
+
   // The four ESCs on can0, every output change in the trace.
   void startEscs() {
     escs_ = std::make_unique<Subprocess>(
@@ -239,7 +279,8 @@ class ServiceUnderSystemd : public ::testing::Test {
 
   void startService() {
     ASSERT_EQ(sh(std::string("systemctl start ") + kUnit, 120s).status, 0)
-        << sh(std::string("systemctl status --no-pager -l ") + kUnit).output;
+        << sh(std::string("systemctl status --no-pager -l ") + kUnit).output
+        << sh("journalctl --no-pager -o cat -u qrecoverd | tail -n 60").output;
     ASSERT_EQ(property("ActiveState"), "active");
   }
 
@@ -304,6 +345,7 @@ class ServiceUnderSystemd : public ::testing::Test {
   std::filesystem::path dir_;
   std::string trace_;
   std::unique_ptr<Subprocess> imu_, escs_;
+  std::chrono::steady_clock::time_point imu_started_{};
 };
 
 TEST_F(ServiceUnderSystemd, TheInstalledUnitsVerifyCleanAndAreConfined) {
@@ -409,52 +451,59 @@ TEST_F(ServiceUnderSystemd, AStalledLoopFiresTheWatchdogAndSystemdRestartsIt) {
   EXPECT_GT(next_start_ns - last_old_ns, 1'000'000'000);
 }
 
-// kill -9 twice: on the ground the restarted daemon stays disarmed; in flight it resumes armed in
-// RECOVERY and flies the motors again.
-TEST_F(ServiceUnderSystemd, KillNineRestartsItDisarmedOnTheGroundAndResumesInFlight) {
+// kill -9 of a daemon armed on the ground: the restarted daemon stays disarmed.
+TEST_F(ServiceUnderSystemd, KillNineOnTheGroundRestartsItDisarmed) {
   startImu();
+  startEscs();
+  std::ofstream(kTestArgs) << "QRECOVER_TEST_ARGS=--test-only-resume-within-ms 10000\n";
+  startService();
+  arm();
+  BusCapture capture("can0");
+  std::this_thread::sleep_for(1s);
+  EXPECT_FALSE(std::filesystem::exists(kFlightState)) << "armed at idle is not in flight";
+  const std::string next = killAndAwaitRestart(property("MainPID"), property("NRestarts"));
+  const std::int64_t next_start_ns = mainStartNs();
+  const RunResult status = ctl({"status"});
+  EXPECT_NE(status.output.find("state=disarmed"), std::string::npos) << status.output;
+  std::this_thread::sleep_for(2s);
+  capture.stop();
+  EXPECT_EQ(capture.drops(), 0U);
+  EXPECT_EQ(journalOf(next).find("resuming"), std::string::npos) << journalOf(next);
+  expectDeathAndADisarmedSuccessor(capture, next_start_ns);
+}
+
+// kill -9 of a daemon armed in flight: it resumes armed in RECOVERY and flies the motors again;
+// its setpoint timeout runs from the resume, so without a new stream it ends in FAILSAFE.
+TEST_F(ServiceUnderSystemd, KillNineInFlightResumesInRecovery) {
+  startImuInFlight(40);
   startEscs();
   // A restart takes seconds in the VM (software emulation) where a vehicle's computer takes a
   // fraction of one: the state file may be 10 s old here instead of 1 s.
   std::ofstream(kTestArgs) << "QRECOVER_TEST_ARGS=--test-only-resume-within-ms 10000\n";
   startService();
   arm();
-  {
-    SCOPED_TRACE("armed on the ground");
-    BusCapture capture("can0");
-    std::this_thread::sleep_for(1s);
-    const std::string next = killAndAwaitRestart(property("MainPID"), property("NRestarts"));
-    const std::int64_t next_start_ns = mainStartNs();
-    const RunResult status = ctl({"status"});
-    EXPECT_NE(status.output.find("state=disarmed"), std::string::npos) << status.output;
-    std::this_thread::sleep_for(2s);
-    capture.stop();
-    EXPECT_EQ(capture.drops(), 0U);
-    EXPECT_EQ(journalOf(next).find("resuming"), std::string::npos) << journalOf(next);
-    expectDeathAndADisarmedSuccessor(capture, next_start_ns);
-  }
-
-  SCOPED_TRACE("armed in flight");
-  arm();
-  // In flight: a setpoint stream at a quarter of the thrust, for longer than the test.
-  Subprocess stream({"/usr/bin/qrecoverctl", "--socket", kSocket, "setpoint", "--thrust", "0.25",
+  // In flight: a setpoint stream near the hover thrust, for longer than the test; the vehicle's
+  // own motion (once the emulator releases it) is the evidence, not the stream.
+  Subprocess stream({"/usr/bin/qrecoverctl", "--socket", kSocket, "setpoint", "--thrust", "0.08",
                      "--duration", "120"},
                     (dir_ / "stream.log").string());
-  ASSERT_TRUE(waitFor([] { return std::filesystem::exists(kFlightState); }, 30s))
-      << ctl({"status"}).output;
+  ASSERT_TRUE(waitForFlightState("ARMED", 90s)) << ctl({"status"}).output;
   BusCapture capture("can0");
   std::this_thread::sleep_for(500ms);
   const std::string next = killAndAwaitRestart(property("MainPID"), property("NRestarts"));
   const std::int64_t next_start_ns = mainStartNs();
-  const RunResult status = ctl({"status"});
-  EXPECT_NE(status.output.find("state=armed"), std::string::npos) << status.output;
-  std::this_thread::sleep_for(2s);
+  ASSERT_TRUE(
+      waitFor([&] { return journalOf(next).find("setpoint_timeout") != std::string::npos; }, 30s))
+      << journalOf(next);
+  EXPECT_NE(ctl({"status"}).output.find("state=failsafe"), std::string::npos);
 
   const std::string journal = journalOf(next);
   ASSERT_NE(journal.find("resuming armed in RECOVERY"), std::string::npos) << journal;
   EXPECT_NE(journal.find("state_changed DISARMED -> ARMED (resumed_in_flight)"), std::string::npos)
       << journal;
   EXPECT_NE(journal.find("mode_changed NORMAL -> RECOVERY (resumed)"), std::string::npos)
+      << journal;
+  EXPECT_NE(journal.find("state_changed ARMED -> FAILSAFE (setpoint_timeout)"), std::string::npos)
       << journal;
   // The new daemon flies the motors again, after the zero command AM32 needs.
   ASSERT_EQ(sh(std::string("systemctl stop ") + kUnit, 60s).status, 0);
@@ -472,6 +521,71 @@ TEST_F(ServiceUnderSystemd, KillNineRestartsItDisarmedOnTheGroundAndResumesInFli
   expectEscsStoppedOnTheirTimeout(trace_, (first_new - 1)->timestamp_ns, first_new->timestamp_ns);
   // A clean stop removes the state file: the next start never resumes.
   EXPECT_FALSE(std::filesystem::exists(kFlightState));
+}
+
+// kill -9 of a daemon in FAILSAFE in flight (its stream stopped): the successor resumes in
+// FAILSAFE, never ARMED. Killed again and again in flight, the service re-arms no more: the
+// next daemons start DISARMED and say why.
+TEST_F(ServiceUnderSystemd, KillNineInFailsafeResumesInFailsafeAndACrashLoopReArmsOnce) {
+  startImuInFlight(40);
+  startEscs();
+  std::ofstream(kTestArgs) << "QRECOVER_TEST_ARGS=--test-only-resume-within-ms 10000\n";
+  startService();
+  arm();
+  // Once the vehicle flies (the emulator releases it), the stream runs out: FAILSAFE.
+  const auto released = imu_started_ + 42s;
+  std::this_thread::sleep_until(released);
+  const RunResult stream = runProgram({"/usr/bin/qrecoverctl", "--socket", kSocket, "setpoint",
+                                       "--thrust", "0.08", "--duration", "3"},
+                                      30s);
+  ASSERT_EQ(stream.status, 0) << stream.output;
+  ASSERT_TRUE(waitForFlightState("FAILSAFE", 60s)) << ctl({"status"}).output;
+
+  BusCapture capture("can0");
+  std::vector<std::string> pids{property("MainPID")};
+  pids.push_back(killAndAwaitRestart(pids.back(), property("NRestarts")));
+  const std::int64_t resumed_start_ns = mainStartNs();
+  ASSERT_TRUE(waitFor(
+      [&] { return ctl({"status"}).output.find("state=failsafe") != std::string::npos; }, 30s))
+      << ctl({"status"}).output << journalOf(pids.back());
+  const std::string resumed = journalOf(pids.back());
+  EXPECT_NE(resumed.find("resuming in FAILSAFE"), std::string::npos) << resumed;
+  EXPECT_NE(resumed.find("state_changed DISARMED -> FAILSAFE (resumed_in_flight)"),
+            std::string::npos)
+      << resumed;
+  EXPECT_EQ(resumed.find("-> ARMED"), std::string::npos) << resumed;
+
+  // The resumed daemon flies FAILSAFE's descent and writes its own state file; killed, its
+  // successor does not resume, nor does the next.
+  ASSERT_TRUE(waitForFlightState("FAILSAFE", 60s)) << ctl({"status"}).output;
+  std::int64_t disarmed_start_ns = 0;
+  for (int crash = 0; crash < 2; ++crash) {
+    pids.push_back(killAndAwaitRestart(pids.back(), property("NRestarts")));
+    disarmed_start_ns = crash == 0 ? mainStartNs() : disarmed_start_ns;
+    const RunResult status = ctl({"status"});
+    EXPECT_NE(status.output.find("state=disarmed"), std::string::npos) << status.output;
+  }
+  std::this_thread::sleep_for(2s);
+  capture.stop();
+  const std::string refused = journalOf(pids[2]);
+  EXPECT_NE(refused.find("resumed once already"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("starting DISARMED"), std::string::npos) << refused;
+  int resumes = 0;
+  for (const std::string& pid : pids) {
+    resumes += journalOf(pid).find("resumed_in_flight") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(resumes, 1) << "one resume in a crash loop";
+
+  // On the bus: the resumed daemon commanded the motors; the daemons after it only zeros and
+  // DISARMED.
+  const auto raw = fromDaemon(capture.frames(), kRawCommand, resumed_start_ns);
+  EXPECT_GT(std::count_if(raw.begin(), raw.end(), [](const CanFrame& f) { return !allZero(f); }),
+            0);
+  const auto after = fromDaemon(capture.frames(), kRawCommand, disarmed_start_ns);
+  ASSERT_FALSE(after.empty());
+  EXPECT_TRUE(std::all_of(after.begin(), after.end(), allZero));
+  const auto arming = fromDaemon(capture.frames(), kArmingStatus, disarmed_start_ns);
+  EXPECT_EQ(std::count_if(arming.begin(), arming.end(), armedStatus), 0);
 }
 
 }  // namespace
