@@ -8,10 +8,14 @@ add_library(qrecover_cycle_csv STATIC shell/CycleCsvRecorder.cpp)
 qrecover_target_defaults(qrecover_cycle_csv)
 target_link_libraries(qrecover_cycle_csv PUBLIC qrecover_loop_core)
 
+# The flight-state file a daemon leaves for its successor (also the fuzz target's).
+add_library(qrecover_flight_state STATIC shell/FlightStateFile.cpp)
+qrecover_target_defaults(qrecover_flight_state)
+target_link_libraries(qrecover_flight_state PUBLIC qrecover_loop_core)
+
 set(shell_sources
   shell/DaemonOptions.cpp
   shell/Daemon.cpp
-  shell/FlightStateFile.cpp
   shell/JournalLogger.cpp
   shell/RealtimeSetup.cpp
   shell/ServiceSupervisor.cpp
@@ -21,8 +25,9 @@ function(qrecover_shell_library name)
   add_library(${name} STATIC ${shell_sources})
   qrecover_target_defaults(${name})
   target_link_libraries(${name} PUBLIC
-    qrecover_cycle_csv qrecover_loop_core qrecover_command qrecover_esc_link_config qrecover_can
-    qrecover_config qrecover_telemetry PkgConfig::SYSTEMD Threads::Threads)
+    qrecover_flight_state qrecover_cycle_csv qrecover_loop_core qrecover_command
+    qrecover_esc_link_config qrecover_can qrecover_config qrecover_telemetry PkgConfig::SYSTEMD
+    Threads::Threads)
 endfunction()
 
 qrecover_shell_library(qrecover_shell)
