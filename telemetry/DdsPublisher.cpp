@@ -121,7 +121,8 @@ std::unique_ptr<DdsPublisher> DdsPublisher::create(const DdsPublisherOptions& op
 }
 
 bool DdsPublisher::open(std::string& error) {
-  participant_ = std::make_unique<DdsParticipant>(options_.domain_id, options_.interface);
+  participant_ =
+      std::make_unique<DdsParticipant>(options_.domain_id, options_.interface, DdsRole::kPublisher);
   if (!participant_->ok()) {
     error = participant_->error();
     return false;

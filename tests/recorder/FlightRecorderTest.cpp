@@ -1,7 +1,10 @@
 // FlightRecorder without DDS: a file pair per flight, parts at the file cap, the directory under
 // the total cap (oldest deleted), gaps noted, events with their cycles, and the options' errors.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -158,6 +161,68 @@ TEST_F(FlightRecorderTest, AGapInTheCyclesIsNoted) {
   EXPECT_NE(text.str().find("# gap: 5 cycles missing after cycle 1 (the daemon's ring dropped 5"),
             std::string::npos)
       << text.str().substr(0, 400);
+}
+
+// What the file holds on disk now, without the recorder's sync or close.
+std::string onDisk(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST_F(FlightRecorderTest, StateAndModeEventsAreOnDiskAsSoonAsTheyAreWritten) {
+  FlightRecorder recorder(
+      {.directory = dir_, .file_cap_bytes = 1 << 20, .total_cap_bytes = 1 << 22});
+  for (std::uint64_t n = 0; n < 5; ++n) {
+    recorder.cycles(n / 10, 0, {cycle(n, VehicleState::kDisarmed)});
+  }
+  recorder.event({.time_ns = cycle(5, VehicleState::kArmed).time_ns,
+                  .kind = daemon::EventKind::kStateChanged,
+                  .reason = daemon::Reason::kOperator,
+                  .from = VehicleState::kDisarmed,
+                  .to = VehicleState::kArmed},
+                 0);
+  recorder.cycles(1, 0, {cycle(5, VehicleState::kArmed)});  // the arming: a new pair
+  const auto events = dir_ / "qrecover-000002.events.csv";
+  EXPECT_NE(onDisk(events).find(",state_changed,operator,DISARMED,ARMED,"), std::string::npos)
+      << onDisk(events);
+  EXPECT_NE(onDisk(dir_ / "qrecover-000002.csv").find("\n1005000000,5,"), std::string::npos);
+
+  recorder.event({.time_ns = cycle(7, VehicleState::kArmed).time_ns,
+                  .kind = daemon::EventKind::kModeChanged,
+                  .mode_from = control::FlightMode::kNormal,
+                  .mode_to = control::FlightMode::kCollision,
+                  .mode_cause = control::ModeCause::kCollisionDetected},
+                 1);
+  recorder.cycles(1, 0, {cycle(6, VehicleState::kArmed), cycle(7, VehicleState::kArmed)});
+  EXPECT_NE(onDisk(events).find(",mode_changed,"), std::string::npos) << onDisk(events);
+}
+
+TEST_F(FlightRecorderTest, AWriteErrorIsReportedAtOnceNamingTheFile) {
+  rlimit before{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &before), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+  rlimit small = before;
+  small.rlim_cur = 16 << 10;  // a full disk, for this process's files
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  ::testing::internal::CaptureStderr();
+  std::string said;
+  {
+    FlightRecorder recorder(
+        {.directory = dir_, .file_cap_bytes = 1 << 20, .total_cap_bytes = 1 << 22});
+    for (std::uint64_t n = 0; n < 100; ++n) {
+      recorder.cycles(n, 0, {cycle(n, VehicleState::kDisarmed)});
+    }
+    said = ::testing::internal::GetCapturedStderr();  // before close(): at once, not at the end
+    EXPECT_GT(recorder.stats().write_errors, 0U);
+    setrlimit(RLIMIT_FSIZE, &before);
+  }
+  std::signal(SIGXFSZ, old_handler);
+  EXPECT_NE(said.find("qrecover-recorder: cannot write " + (dir_ / "qrecover-000001.csv").string()),
+            std::string::npos)
+      << said;
+  EXPECT_NE(said.find("File too large"), std::string::npos) << said;
 }
 
 TEST_F(FlightRecorderTest, ARestartedRecorderNumbersOnAfterTheHighest) {

@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -185,6 +186,113 @@ TEST(RecorderDds, EveryCycleAndEventLandsInFlightFilesWithTheHeader) {
   // Every event, the one from before the recorder joined included (transient-local).
   EXPECT_EQ(event_lines, events) << recorder.output();
   EXPECT_NE(recorder.output().find(" 0 gaps"), std::string::npos) << recorder.output();
+  std::filesystem::remove_all(base);
+}
+
+// Another local user's writer on the same topics (any process may write rt/qrecover/*): it never
+// published the daemon's Info_, and a flood of its armings must not make the total cap delete
+// the recorded flight of the real publisher.
+dds_entity_t fakeStateWriter(dds_entity_t participant) {
+  const dds_entity_t topic = dds_create_topic(participant, &qrecover_msgs_msg_dds__State__desc,
+                                              qrecover::telemetry::kStateTopic, nullptr, nullptr);
+  dds_qos_t* qos = qrecover::telemetry::stateQos();
+  const dds_entity_t writer = dds_create_writer(participant, topic, qos, nullptr);
+  dds_delete_qos(qos);
+  return writer;
+}
+
+bool waitForReader(dds_entity_t writer, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  dds_publication_matched_status_t status{};
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (dds_get_publication_matched_status(writer, &status) == DDS_RETCODE_OK &&
+        status.current_count > 0) {
+      return true;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+TEST(RecorderDds, AFloodFromAnotherWriterNeverEvictsTheRecordedFlight) {
+  const auto base = std::filesystem::temp_directory_path() /
+                    ("recorder-flood-test-" + std::to_string(getpid()));
+  std::filesystem::remove_all(base);
+  std::filesystem::create_directories(base);
+  const auto dir = base / "recordings";
+  const std::uint32_t domain = testDomain() + 1;
+  qrecover::testing::Subprocess recorder(
+      {QRECOVER_RECORDER_PATH, "--dir", dir.string(), "--domain", std::to_string(domain),
+       "--interface", "lo", "--file-cap-kib", "64", "--total-cap-kib", "256"},
+      (base / "recorder.log").string());
+  ASSERT_TRUE(recorder.waitForOutput("recording into", 10s)) << recorder.output();
+
+  // The real flight: the project's publisher, disarmed, armed from cycle 100 to 199, disarmed.
+  {
+    qrecover::telemetry::DdsPublisherOptions options;
+    options.domain_id = domain;
+    options.interface = "lo";
+    options.state_batch = 10;
+    options.config_hash = "fnv1a64:00000000000000aa";
+    std::string error;
+    auto publisher = qrecover::telemetry::DdsPublisher::create(options, error);
+    ASSERT_TRUE(publisher) << error;
+    const auto deadline = std::chrono::steady_clock::now() + 20s;
+    std::uint64_t n = 0;
+    for (; qrecover::recorder::recordingPairs(dir).empty() && n < 50 &&
+           std::chrono::steady_clock::now() < deadline;
+         ++n) {
+      publisher->consume(Record::of(cycle(n)));  // stateAt(n < 3000): disarmed
+      std::this_thread::sleep_for(n % 10 == 9 ? 50ms : 0ms);
+    }
+    ASSERT_FALSE(qrecover::recorder::recordingPairs(dir).empty()) << recorder.output();
+    for (std::uint64_t end = n + 300; n < end; ++n) {
+      CycleRecord r = cycle(n);
+      r.state = n >= 100 && n < 200 ? VehicleState::kArmed : VehicleState::kDisarmed;
+      publisher->consume(Record::of(r));
+      std::this_thread::sleep_for(n % 10 == 9 ? 2ms : 0ms);
+    }
+    publisher->finish(DDS_SECS(1));
+    std::this_thread::sleep_for(500ms);
+  }
+  const auto real_pairs = qrecover::recorder::recordingPairs(dir);
+  ASSERT_GE(real_pairs.size(), 2U) << recorder.output();  // the start and the flight
+
+  // The flood: an arming in every sample, 200 flights of 10 cycles.
+  auto fake = std::make_unique<qrecover::telemetry::DdsParticipant>(
+      domain, "lo", qrecover::telemetry::DdsRole::kReader);
+  ASSERT_TRUE(fake->ok()) << fake->error();
+  const dds_entity_t writer = fakeStateWriter(fake->handle());
+  ASSERT_GT(writer, 0);
+  ASSERT_TRUE(waitForReader(writer, 10s));
+  qrecover::telemetry::CycleMsg cycles[10]{};
+  qrecover::telemetry::StateMsg sample{};
+  sample.cycles._buffer = cycles;
+  sample.cycles._maximum = 10;
+  sample.cycles._length = 10;
+  for (std::uint64_t s = 0; s < 200; ++s) {
+    for (std::uint64_t i = 0; i < 10; ++i) {
+      CycleRecord r = cycle(1'000'000 + s * 10 + i);
+      r.state = i >= 5 ? VehicleState::kArmed : VehicleState::kDisarmed;
+      qrecover::telemetry::toCycleMsg(r, cycles[i]);
+    }
+    sample.batch_seq = s;
+    ASSERT_EQ(dds_write(writer, &sample), DDS_RETCODE_OK);
+    std::this_thread::sleep_for(2ms);
+  }
+  std::this_thread::sleep_for(1s);
+  recorder.signal(SIGTERM);
+  ASSERT_TRUE(recorder.wait(10s).has_value());
+  fake.reset();
+
+  const auto after = qrecover::recorder::recordingPairs(dir);
+  for (const auto& [number, bytes] : real_pairs) {
+    EXPECT_TRUE(std::any_of(after.begin(), after.end(),
+                            [number = number](const auto& p) { return p.first == number; }))
+        << "pair " << number << " of the real flight was deleted; " << after.size()
+        << " pairs now, the first " << (after.empty() ? 0 : after.front().first) << "\n"
+        << recorder.output();
+  }
   std::filesystem::remove_all(base);
 }
 

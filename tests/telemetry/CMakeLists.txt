@@ -7,9 +7,10 @@ qrecover_target_defaults(telemetry_listener)
 target_link_libraries(telemetry_listener PRIVATE qrecover_msgs)
 
 qrecover_add_gtest(telemetry_test
-  SOURCES dds_publisher_test.cpp loop_health_test.cpp
+  SOURCES dds_publisher_test.cpp dds_start_test.cpp loop_health_test.cpp
   LIBS qrecover_telemetry
   LABELS unit)
+target_compile_definitions(telemetry_test PRIVATE QRECOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 qrecover_add_gtest(telemetry_vcan_test
   SOURCES daemon_dds_test.cpp

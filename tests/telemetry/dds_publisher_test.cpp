@@ -79,7 +79,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
   const auto config = std::filesystem::temp_directory_path() /
                       ("qrecover-dds-test-" + std::to_string(getpid()) + ".toml");
   std::ofstream(config) << "[dds]\nstate_batch = 10\n";
-  DdsParticipant reader_side(testDomain(), "lo");
+  DdsParticipant reader_side(testDomain(), "lo", DdsRole::kReader);
   ASSERT_TRUE(reader_side.ok()) << reader_side.error();
   const dds_entity_t pp = reader_side.handle();
   const dds_entity_t state_reader =
@@ -178,7 +178,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
 }
 
 TEST(DdsPublisher, StateLiteIsDecimatedByTheRecordsTime) {
-  DdsParticipant reader_side(testDomain(), "lo");
+  DdsParticipant reader_side(testDomain(), "lo", DdsRole::kReader);
   ASSERT_TRUE(reader_side.ok()) << reader_side.error();
   const dds_entity_t lite = readerOf(reader_side.handle(), &qrecover_msgs_msg_dds__Cycle__desc,
                                      kStateLiteTopic, deepQos(false));

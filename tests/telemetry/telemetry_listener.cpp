@@ -96,9 +96,19 @@ int main(int argc, char** argv) {
   signal(SIGTERM, onSignal);
   signal(SIGINT, onSignal);
   if (!options.interface.empty()) {
+    // A reader as docs/TELEMETRY.md configures one on lo: any port of its own, discovery by
+    // unicast to the daemon's (410 + 2 domain). Written out here, not taken from the project.
+    const std::string loopback_discovery =
+        "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>none"
+        "</ParticipantIndex><MaxAutoParticipantIndex>0</MaxAutoParticipantIndex><Peers><Peer "
+        "address=\"127.0.0.1\"/></Peers><SPDPInterval>1s</SPDPInterval><Ports><Base>410</Base>"
+        "<DomainGain>2</DomainGain><ParticipantGain>2</ParticipantGain><UnicastMetaOffset>0"
+        "</UnicastMetaOffset><UnicastDataOffset>1</UnicastDataOffset></Ports></Discovery>";
     const std::string xml =
         "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"" +
-        options.interface + "\"/></Interfaces></General></Domain></CycloneDDS>";
+        options.interface + "\"/></Interfaces>" +
+        (options.interface == "lo" ? loopback_discovery : std::string("</General>")) +
+        "</Domain></CycloneDDS>";
     if (dds_create_domain(options.domain, xml.c_str()) < 0) {
       std::fprintf(stderr, "telemetry_listener: cannot create the domain\n");
       return 1;

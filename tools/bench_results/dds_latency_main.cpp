@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
   if (!(duration_s > 0 && duration_s <= 3600)) {
     usage("--duration takes 0 < S <= 3600 seconds");
   }
-  qrecover::telemetry::DdsParticipant participant(domain, interface);
+  qrecover::telemetry::DdsParticipant participant(domain, interface,
+                                                  qrecover::telemetry::DdsRole::kReader);
   if (!participant.ok()) {
     std::fprintf(stderr, "qrecover-dds-latency: %s\n", participant.error().c_str());
     return 1;

@@ -107,7 +107,8 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &action, nullptr);
   sigaction(SIGINT, &action, nullptr);
 
-  telemetry::DdsParticipant participant(options.domain_id, options.interface);
+  telemetry::DdsParticipant participant(options.domain_id, options.interface,
+                                        telemetry::DdsRole::kReader);
   if (!participant.ok()) {
     std::fprintf(stderr, "qrecover-recorder: %s\n", participant.error().c_str());
     return 1;

@@ -188,7 +188,8 @@ int main(int argc, char** argv) {
     dds.interface = options.interface;
   }
 
-  qrecover::telemetry::DdsParticipant participant(dds.domain_id, dds.interface);
+  qrecover::telemetry::DdsParticipant participant(dds.domain_id, dds.interface,
+                                                  qrecover::telemetry::DdsRole::kReader);
   if (!participant.ok()) {
     std::fprintf(stderr, "qrecover-top: %s\n", participant.error().c_str());
     return 1;
