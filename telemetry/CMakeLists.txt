@@ -22,6 +22,7 @@ configure_file(BuildInfo.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/telemetry/BuildInfo.
 add_library(qrecover_telemetry STATIC
   DdsDomain.cpp
   DdsPublisher.cpp
+  DdsTelemetry.cpp
   LoopHealth.cpp
   RecordMapping.cpp)
 qrecover_target_defaults(qrecover_telemetry)

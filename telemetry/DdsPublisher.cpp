@@ -253,6 +253,8 @@ void DdsPublisher::writeHealth() {
   health_.health_write_failures = counters_.health_write_failures;
   health_.state_readers = matchedReaders(state_writer_);
   health_.event_readers = matchedReaders(event_writer_);
+  health_.start_failures = options_.start_failures;
+  health_.start_delay_ns = options_.start_delay_ns;
   if (dds_write(health_writer_, &health_) == DDS_RETCODE_OK) {
     ++counters_.health_samples_written;
   } else {

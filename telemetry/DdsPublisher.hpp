@@ -36,6 +36,10 @@ struct DdsPublisherOptions {
   /// The shell's first deadline [CLOCK_MONOTONIC ns], read only after a cycle record arrived
   /// (the loop has started); may be empty (no lateness).
   std::function<std::int64_t()> first_deadline_ns;
+  /// Reported in every Health_: creations that failed before this one, and the time from the
+  /// first failure to this one [ns] (DdsTelemetry sets them).
+  std::uint32_t start_failures = 0;
+  std::int64_t start_delay_ns = 0;
 };
 
 /// The [dds] section and the loop rate of a validated configuration.

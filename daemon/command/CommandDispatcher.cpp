@@ -61,6 +61,7 @@ std::string CommandDispatcher::status() const {
   StatusView view;
   view.cycle = latest->cycle;
   view.age_ms = duration_cast<milliseconds>(now - latest->received).count();
+  view.telemetry = toString(board_.telemetry());
   if (last_setpoint_) {
     view.setpoint_age_ms = duration_cast<milliseconds>(now - *last_setpoint_).count();
   }

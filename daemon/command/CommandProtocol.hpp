@@ -95,6 +95,7 @@ struct StatusView {
   CycleRecord cycle;
   std::int64_t age_ms = 0;            ///< since the cycle record was received
   std::int64_t setpoint_age_ms = -1;  ///< since the last setpoint was queued, -1: never
+  const char* telemetry = "off";      ///< the DDS telemetry (TelemetryStatus)
 };
 
 std::string formatStatus(const StatusView& status);

@@ -156,6 +156,7 @@ std::string formatStatus(const StatusView& status) {
   line += " imu_overflows=" + std::to_string(c.imu_fifo_overflows);
   line += " imu_errors=" + std::to_string(c.imu_errors);
   line += " estimate=" + joined(c.attitude_wxyz);
+  line += std::string(" telemetry=") + status.telemetry;
   return line;
 }
 

@@ -5,6 +5,20 @@
 
 namespace qrecover::daemon {
 
+const char* toString(TelemetryStatus status) noexcept {
+  switch (status) {
+    case TelemetryStatus::kOff:
+      return "off";
+    case TelemetryStatus::kStarting:
+      return "starting";
+    case TelemetryStatus::kUp:
+      return "up";
+    case TelemetryStatus::kDown:
+      return "down";
+  }
+  return "?";
+}
+
 StatusBoard::StatusBoard(std::size_t reply_capacity) : reply_capacity_(reply_capacity) {
   if (reply_capacity == 0) {
     throw std::invalid_argument("StatusBoard reply capacity must be at least 1");

@@ -5,6 +5,7 @@
 //
 // A mutex and a condition variable are fine: both sides run at normal priority, and the loop
 // itself never touches the board.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -16,6 +17,16 @@
 #include "daemon/core/Records.hpp"
 
 namespace qrecover::daemon {
+
+/// Where the DDS telemetry stands (`qrecoverctl status`: telemetry=off|starting|up|down).
+enum class TelemetryStatus : std::uint8_t {
+  kOff,       ///< dds.enabled = false
+  kStarting,  ///< not tried yet
+  kUp,
+  kDown,  ///< Cyclone refused; the telemetry thread tries again
+};
+
+const char* toString(TelemetryStatus status) noexcept;
 
 class StatusBoard {
  public:
@@ -43,6 +54,13 @@ class StatusBoard {
   /// Replies discarded because reply_capacity was exceeded.
   std::uint64_t repliesDropped() const;
 
+  void setTelemetry(TelemetryStatus status) noexcept {
+    telemetry_.store(status, std::memory_order_relaxed);
+  }
+  [[nodiscard]] TelemetryStatus telemetry() const noexcept {
+    return telemetry_.load(std::memory_order_relaxed);
+  }
+
  private:
   const std::size_t reply_capacity_;
   mutable std::mutex mutex_;
@@ -50,6 +68,7 @@ class StatusBoard {
   std::optional<Latest> latest_;
   std::deque<EventRecord> replies_;
   std::uint64_t replies_dropped_ = 0;
+  std::atomic<TelemetryStatus> telemetry_{TelemetryStatus::kOff};
 };
 
 }  // namespace qrecover::daemon

@@ -36,7 +36,7 @@
 #include "daemon/shell/ServiceSupervisor.hpp"
 #include "daemon/shell/TelemetryThread.hpp"
 #include "spi/SpidevBus.hpp"
-#include "telemetry/DdsPublisher.hpp"
+#include "telemetry/DdsTelemetry.hpp"
 
 namespace qrecover::daemon {
 namespace {
@@ -213,7 +213,9 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   if (recorder) {
     consumers.push_back(recorder.get());
   }
-  std::unique_ptr<telemetry::DdsPublisher> dds;
+  // DDS starts on the telemetry thread and is never fatal: the loop flies without it, and it
+  // tries again while Cyclone refuses (telemetry/DdsTelemetry.hpp).
+  std::unique_ptr<telemetry::DdsTelemetry> dds;
   if (config.dds.enabled) {
     telemetry::DdsPublisherOptions dds_options = telemetry::ddsPublisherOptionsFrom(config);
     dds_options.config_path = options.config_path;
@@ -221,11 +223,18 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
     dds_options.ring_dropped = [&records] { return records.overflowCount(); };
     // Written by the loop thread before its first record; read after one arrived.
     dds_options.first_deadline_ns = [&loop] { return loop.counters().first_deadline_ns; };
-    dds = telemetry::DdsPublisher::create(dds_options, error);
-    if (!dds) {
-      logMessage(LOG_ERR, "cannot start DDS telemetry: " + error);
-      return 1;
-    }
+    board.setTelemetry(TelemetryStatus::kStarting);
+    dds = std::make_unique<telemetry::DdsTelemetry>(
+        dds_options, [&board](bool up, std::uint32_t failures, const std::string& why) {
+          board.setTelemetry(up ? TelemetryStatus::kUp : TelemetryStatus::kDown);
+          if (!up) {
+            logMessage(LOG_WARNING, "cannot start DDS telemetry (" + why +
+                                        "): flying without it, trying again every few seconds");
+          } else if (failures > 0) {
+            logMessage(LOG_NOTICE,
+                       "DDS telemetry up after " + std::to_string(failures) + " failed starts");
+          }
+        });
     consumers.push_back(dds.get());
   }
   TelemetryThread telemetry(records, std::move(consumers), config.loop.telemetry_cpu);

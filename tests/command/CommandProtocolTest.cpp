@@ -249,11 +249,12 @@ TEST(CommandProtocol, FormatsStatusAsKeyValuePairs) {
   view.cycle.attitude_wxyz = {0.5F, 0.5F, -0.5F, 0.5F};
   view.age_ms = 3;
   view.setpoint_age_ms = 12;
+  view.telemetry = "down";
   EXPECT_EQ(formatStatus(view),
             "ok state=failsafe armed=yes cycle=42 age_ms=3 esc_stale_mask=0x0c rpm=1,2,3,-4 "
             "command=10,20,30,40 setpoint=active attitude=1,0,0,0 thrust=0.5 setpoint_age_ms=12 "
             "late=7 missed=2 can_tx_dropped=1 imu=ready imu_samples=1234 imu_overflows=1 "
-            "imu_errors=2 estimate=0.5,0.5,-0.5,0.5");
+            "imu_errors=2 estimate=0.5,0.5,-0.5,0.5 telemetry=down");
   view.cycle.state = VehicleState::kDisarmed;
   view.cycle.setpoint_from_stream = false;
   view.setpoint_age_ms = -1;

@@ -2,12 +2,9 @@
 // UDP ports of Cyclone's participant indices 0..9 on the loopback, and the CYCLONEDDS_URI that
 // docs/TELEMETRY.md gives readers exported in the daemon's environment. The publisher starts
 // whatever of these it meets.
-#include <arpa/inet.h>
 #include <dds/dds.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <stdlib.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,47 +16,17 @@
 #include <vector>
 
 #include "telemetry/DdsPublisher.hpp"
+#include "tests/telemetry/PortSquatter.hpp"
 
 namespace {
 
 using namespace qrecover::telemetry;
+using qrecover::testing::PortSquatter;
 
 // A domain per test and process (one domain's configuration is set once per process).
 std::uint32_t testDomain(std::uint32_t test) {
   return 20 + (static_cast<std::uint32_t>(getpid()) % 40) * 2 + test;
 }
-
-// UDP sockets bound on 127.0.0.1, as any user may: the squatter.
-class PortSquatter {
- public:
-  explicit PortSquatter(const std::vector<int>& ports) {
-    for (const int port : ports) {
-      const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-      sockaddr_in address{};
-      address.sin_family = AF_INET;
-      address.sin_port = htons(static_cast<std::uint16_t>(port));
-      address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-      if (fd >= 0 && bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address) == 0) {
-        fds_.push_back(fd);
-      } else if (fd >= 0) {
-        close(fd);
-      }
-    }
-  }
-  ~PortSquatter() { release(); }
-  PortSquatter(const PortSquatter&) = delete;
-  PortSquatter& operator=(const PortSquatter&) = delete;
-  [[nodiscard]] std::size_t held() const { return fds_.size(); }
-  void release() {
-    for (const int fd : fds_) {
-      close(fd);
-    }
-    fds_.clear();
-  }
-
- private:
-  std::vector<int> fds_;
-};
 
 // Cyclone's default unicast ports of participant indices 0..9 on `domain`: 7400 + 250 domain
 // + 10 + 2 index (discovery) and + 11 + 2 index (data).
