@@ -210,7 +210,7 @@ void DdsPublisher::onCycle(const daemon::CycleRecord& record) {
 }
 
 void DdsPublisher::onEvent(const daemon::EventRecord& record) {
-  toEventMsg(record, counters_.events_received, event_);
+  toEventMsg(record, event_);
   ++counters_.events_received;
   if (dds_write(event_writer_, &event_) == DDS_RETCODE_OK) {
     ++counters_.events_written;

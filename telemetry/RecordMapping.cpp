@@ -164,11 +164,12 @@ daemon::EventRecord toEventRecord(const EventMsg& m) noexcept {
                              .mode_to = as<control::FlightMode>(m.mode_to),
                              .mode_cause = as<control::ModeCause>(m.mode_cause),
                              .peak_m_s2 = m.peak_m_s2,
-                             .delta_v_m_s = m.delta_v_m_s};
+                             .delta_v_m_s = m.delta_v_m_s,
+                             .seq = m.seq};
 }
 
-void toEventMsg(const daemon::EventRecord& r, std::uint64_t seq, EventMsg& out) noexcept {
-  out.seq = seq;
+void toEventMsg(const daemon::EventRecord& r, EventMsg& out) noexcept {
+  out.seq = r.seq;
   out.time_ns = r.time_ns;
   out.kind = code(r.kind);
   copyBounded(out.kind_name, daemon::toString(r.kind));

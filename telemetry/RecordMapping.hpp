@@ -22,11 +22,11 @@ void toCycleMsg(const daemon::CycleRecord& record, CycleMsg& out) noexcept;
 /// The inverse of toCycleMsg (a subscriber's view: qrecover-recorder): every field round-trips.
 [[nodiscard]] daemon::CycleRecord toCycleRecord(const CycleMsg& msg) noexcept;
 
-/// The inverse of toEventMsg, without the seq and the names.
+/// The inverse of toEventMsg, without the names.
 [[nodiscard]] daemon::EventRecord toEventRecord(const EventMsg& msg) noexcept;
 
-/// `seq` numbers the events of one daemon run from 0.
-void toEventMsg(const daemon::EventRecord& record, std::uint64_t seq, EventMsg& out) noexcept;
+/// Event_.seq is the loop's number of the event (EventRecord::seq).
+void toEventMsg(const daemon::EventRecord& record, EventMsg& out) noexcept;
 
 /// Copies `text` into a bounded IDL string (char[N + 1]), cut to fit, always terminated.
 template <std::size_t N>

@@ -178,7 +178,7 @@ class LoopCore {
   ImuSource& imu_;
   can::EscLink& esc_;
   rt::SpscRing<Command>& commands_;
-  OutputSink& sink_;
+  EventNumberingSink sink_;  // in front of the sink given: every event numbered
   StageObserver* observer_ = nullptr;
 
   VehicleStateMachine vehicle_;

@@ -25,6 +25,26 @@ class OutputSink {
   virtual void publish(const Record& record) noexcept = 0;
 };
 
+/// The loop core's own sink in front of the one it is given: numbers every event it publishes
+/// (EventRecord::seq) so that an event the ring drops later leaves a gap that shows.
+class EventNumberingSink final : public OutputSink {
+ public:
+  explicit EventNumberingSink(OutputSink& out) noexcept : out_(out) {}
+  void publish(const Record& record) noexcept override {
+    if (record.kind != Record::Kind::kEvent) {
+      out_.publish(record);
+      return;
+    }
+    Record numbered = record;
+    numbered.event.seq = next_seq_++;
+    out_.publish(numbered);
+  }
+
+ private:
+  OutputSink& out_;
+  std::uint64_t next_seq_ = 0;
+};
+
 // The IMU port is ImuSource (daemon/core/ImuSource.hpp): the driver and the estimator behind it.
 
 /// A clock that moves only when told to: deterministic tests and offline tools.

@@ -184,6 +184,10 @@ struct EventRecord {
   /// kModeChanged into RECOVERY from IDLING: the guard's value.
   float peak_m_s2 = 0.0F;
   float delta_v_m_s = 0.0F;
+  /// 0, 1, 2, ... in the order the loop core published its events since its start (set by the
+  /// core's sink, EventNumberingSink): an event lost on the way (the ring full, DDS down) is a
+  /// gap in the numbers downstream (Event_.seq, the recorder's events file).
+  std::uint64_t seq = 0;
 };
 
 struct Record {

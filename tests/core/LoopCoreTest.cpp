@@ -225,6 +225,22 @@ TEST_F(LoopCoreTest, ArmAcceptedWhenHealthy) {
   EXPECT_TRUE(h.sink().events(EventKind::kCommandRefused).empty());
 }
 
+TEST_F(LoopCoreTest, NumbersEveryEventItPublishesFromZeroWithoutAGap) {
+  // Events from every stage: the ESC monitor (fresh), the vehicle (arm, command replies), the
+  // setpoint stream (started, timeout) and the shutdown.
+  h.steps(50);
+  h.send(CommandKind::kArm, 3);
+  h.step();
+  h.sendSetpoint(0.4F, 4);
+  h.steps(400);
+  h.core().shutdown();
+  const std::vector<EventRecord> events = h.sink().events();
+  ASSERT_GE(events.size(), 8U);
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    EXPECT_EQ(events[i].seq, i) << toString(events[i].kind);
+  }
+}
+
 TEST_F(LoopCoreTest, ArmRefusedWhileAnEscHasNeverReported) {
   h.esc(2).setSilent(true);
   h.steps(50);

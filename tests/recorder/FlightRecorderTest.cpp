@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <csignal>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -223,6 +222,24 @@ TEST_F(FlightRecorderTest, AWriteErrorIsReportedAtOnceNamingTheFile) {
             std::string::npos)
       << said;
   EXPECT_NE(said.find("File too large"), std::string::npos) << said;
+}
+
+TEST_F(FlightRecorderTest, AGapInTheLoopsEventNumbersIsNoted) {
+  {
+    FlightRecorder recorder(
+        {.directory = dir_, .file_cap_bytes = 1 << 20, .total_cap_bytes = 1 << 22});
+    recorder.cycles(0, 0, {cycle(0, VehicleState::kDisarmed)});
+    for (const std::uint64_t seq : {0ULL, 1ULL, 4ULL}) {  // 2 and 3 lost before the recorder
+      recorder.event({.time_ns = cycle(0, VehicleState::kDisarmed).time_ns,
+                      .kind = daemon::EventKind::kEscFresh,
+                      .seq = seq},
+                     seq);
+    }
+    recorder.close();
+    EXPECT_EQ(recorder.stats().events, 3U);
+  }
+  const std::string events = onDisk(dir_ / "qrecover-000001.events.csv");
+  EXPECT_NE(events.find("# gap: events 2..3 missing\n4,"), std::string::npos) << events;
 }
 
 TEST_F(FlightRecorderTest, ARestartedRecorderNumbersOnAfterTheHighest) {

@@ -112,6 +112,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
       EventRecord e{};
       e.kind = n == 5 ? EventKind::kStateChanged : EventKind::kCollision;
       e.time_ns = cycle(n).time_ns;
+      e.seq = n == 5 ? 0 : 2;  // as the loop numbered them: event 1 was the one dropped
       publisher->consume(Record::of(e));
     }
   }
@@ -140,7 +141,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
   ASSERT_EQ(events.size(), 2U);
   EXPECT_EQ(events[0].seq, 0U);
   EXPECT_STREQ(events[0].kind_name, "state_changed");
-  EXPECT_EQ(events[1].seq, 1U);
+  EXPECT_EQ(events[1].seq, 2U);  // the loop's number: the dropped event is a gap
   EXPECT_STREQ(events[1].kind_name, "collision");
 
   // A reader that joins now still gets every event, the newest Health_ and the Info_.

@@ -99,8 +99,9 @@ TEST(RecordMapping, EventNamesAndCodesAreTheDaemons) {
   e.reason = Reason::kImuNotReady;
   e.request_id = 7;
   e.value = 3;
+  e.seq = 42;
   qrecover::telemetry::EventMsg msg{};
-  qrecover::telemetry::toEventMsg(e, 42, msg);
+  qrecover::telemetry::toEventMsg(e, msg);
   EXPECT_EQ(msg.seq, 42U);
   EXPECT_STREQ(msg.kind_name, "command_refused");
   EXPECT_STREQ(msg.reason_name, "imu_not_ready");
