@@ -198,6 +198,26 @@ TEST_F(FlightRecorderTest, StateAndModeEventsAreOnDiskAsSoonAsTheyAreWritten) {
   EXPECT_NE(onDisk(events).find(",mode_changed,"), std::string::npos) << onDisk(events);
 }
 
+TEST_F(FlightRecorderTest, EveryNewPairIsSyncedIntoItsDirectoryAndTheTransitionsToDisk) {
+  FlightRecorder recorder(
+      {.directory = dir_, .file_cap_bytes = 1 << 20, .total_cap_bytes = 1 << 22});
+  recorder.cycles(0, 0, {cycle(0, VehicleState::kDisarmed)});
+  EXPECT_EQ(recorder.stats().directory_syncs, 1U);
+  const std::uint64_t syncs = recorder.stats().syncs;
+  recorder.event({.time_ns = cycle(1, VehicleState::kArmed).time_ns,
+                  .kind = daemon::EventKind::kStateChanged,
+                  .to = VehicleState::kArmed},
+                 0);
+  recorder.event({.time_ns = cycle(1, VehicleState::kArmed).time_ns,
+                  .kind = daemon::EventKind::kEscFresh},
+                 1);
+  recorder.cycles(1, 0, {cycle(1, VehicleState::kArmed)});  // a second pair
+  EXPECT_EQ(recorder.stats().directory_syncs, 2U);
+  EXPECT_EQ(recorder.stats().syncs, syncs + 2);  // the first pair's close, the state change
+  recorder.close();
+  EXPECT_EQ(recorder.stats().write_errors, 0U);
+}
+
 TEST_F(FlightRecorderTest, AWriteErrorIsReportedAtOnceNamingTheFile) {
   rlimit before{};
   ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &before), 0);

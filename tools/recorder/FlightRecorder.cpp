@@ -1,5 +1,6 @@
 #include "tools/recorder/FlightRecorder.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -81,6 +82,7 @@ FlightRecorder::~FlightRecorder() {
 
 void FlightRecorder::setInfo(std::vector<std::string> lines) {
   info_ = std::move(lines);
+  have_event_seq_ = false;  // a new daemon run numbers its events from 0
   if (cycles_file_ != nullptr) {
     std::string note;
     for (const std::string& line : info_) {
@@ -116,16 +118,18 @@ void FlightRecorder::open(const char* why, std::int64_t time_ns) {
   std::filesystem::create_directories(limits_.directory, ec);
   enforceTotalCap();
   cycles_path_ = limits_.directory / pairName(number_, ".csv");
-  const std::filesystem::path events_path = limits_.directory / pairName(number_, ".events.csv");
+  events_path_ = limits_.directory / pairName(number_, ".events.csv");
   cycles_file_ = std::fopen(cycles_path_.c_str(), "w");
-  events_file_ = std::fopen(events_path.c_str(), "w");
+  events_file_ = std::fopen(events_path_.c_str(), "w");
   bytes_ = 0;
+  write_failure_said_ = false;
   if (cycles_file_ == nullptr || events_file_ == nullptr) {
     ++stats_.write_errors;
     std::fprintf(stderr, "qrecover-recorder: cannot create %s: %s\n", cycles_path_.c_str(),
                  std::strerror(errno));
     return;
   }
+  syncDirectory();  // the new names (and the deleted ones) survive a power cut
   ++stats_.files_opened;
   const std::string cycles_head =
       header("cycles", why, time_ns) + std::string(daemon::kCycleCsvHeader) + "\n";
@@ -137,13 +141,50 @@ void FlightRecorder::open(const char* why, std::int64_t time_ns) {
 }
 
 void FlightRecorder::closeFiles() {
+  syncFiles();
   for (std::FILE** file : {&cycles_file_, &events_file_}) {
-    if (*file != nullptr) {
-      std::fflush(*file);
-      ::fsync(::fileno(*file));
-      std::fclose(*file);
-      *file = nullptr;
+    if (*file != nullptr && std::fclose(*file) != 0) {
+      writeFailed(*file);
     }
+    *file = nullptr;
+  }
+}
+
+void FlightRecorder::syncFiles() {
+  bool any = false;
+  for (std::FILE* file : {cycles_file_, events_file_}) {
+    if (file != nullptr) {
+      any = true;
+      if (std::fflush(file) != 0 || ::fsync(::fileno(file)) != 0) {
+        writeFailed(file);
+      }
+    }
+  }
+  stats_.syncs += any ? 1 : 0;
+}
+
+void FlightRecorder::syncDirectory() {
+  const int fd = ::open(limits_.directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    ++stats_.write_errors;
+    std::fprintf(stderr, "qrecover-recorder: cannot sync the directory %s: %s\n",
+                 limits_.directory.c_str(), std::strerror(errno));
+  } else {
+    ++stats_.directory_syncs;
+  }
+  if (fd >= 0) {
+    ::close(fd);
+  }
+}
+
+void FlightRecorder::writeFailed(std::FILE* file) {
+  ++stats_.write_errors;
+  if (!write_failure_said_) {
+    write_failure_said_ = true;
+    const std::filesystem::path& path = file == cycles_file_ ? cycles_path_ : events_path_;
+    std::fprintf(stderr,
+                 "qrecover-recorder: cannot write %s: %s (said once per file pair; counted)\n",
+                 path.c_str(), std::strerror(errno));
   }
 }
 
@@ -167,8 +208,12 @@ void FlightRecorder::enforceTotalCap() {
 }
 
 bool FlightRecorder::put(std::FILE* file, const std::string& text) {
-  if (file == nullptr || std::fwrite(text.data(), 1, text.size(), file) != text.size()) {
-    ++stats_.write_errors;
+  if (file == nullptr) {
+    ++stats_.write_errors;  // the pair could not be created (said then)
+    return false;
+  }
+  if (std::fwrite(text.data(), 1, text.size(), file) != text.size()) {
+    writeFailed(file);
     return false;
   }
   return true;
@@ -219,6 +264,13 @@ void FlightRecorder::cycles(std::uint64_t batch_seq, std::uint64_t ring_dropped_
     last_batch_seq_ = batch_seq;
     writeEventsUpTo(r.time_ns, false);
   }
+  // To the kernel after every sample (a crash of the recorder loses nothing written); to the
+  // disk by syncFiles.
+  for (std::FILE* file : {cycles_file_, events_file_}) {
+    if (file != nullptr && std::fflush(file) != 0) {
+      writeFailed(file);
+    }
+  }
 }
 
 void FlightRecorder::event(const daemon::EventRecord& event, std::uint64_t seq) {
@@ -247,6 +299,10 @@ void FlightRecorder::writeEventsUpTo(std::int64_t time_ns, bool all) {
     put(events_file_, line);
     bytes_ += line.size();
     ++stats_.events;
+    if (event.kind == daemon::EventKind::kStateChanged ||
+        event.kind == daemon::EventKind::kModeChanged) {
+      syncFiles();  // on disk now: the cycles up to it and the transition itself
+    }
   }
 }
 
@@ -259,12 +315,7 @@ void FlightRecorder::flushEvents() {
 }
 
 void FlightRecorder::sync() {
-  for (std::FILE* file : {cycles_file_, events_file_}) {
-    if (file != nullptr) {
-      std::fflush(file);
-      ::fsync(::fileno(file));
-    }
-  }
+  syncFiles();
 }
 
 void FlightRecorder::close() {

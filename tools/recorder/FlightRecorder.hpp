@@ -16,6 +16,13 @@
 // until a cycle at or after its time has been written (or flushEvents()), so the arming event
 // opens the flight's events file like its cycle opens the cycles file.
 //
+// Durability: fflush after every State_ sample (cycles()), fflush and fsync of both files
+// after every state_changed and mode_changed event written (the moments a crash analysis needs
+// most), once a second (sync(), the main loop) and when a pair closes; the directory is fsynced
+// when a pair is created (and the oldest deleted), so that the new names survive a power cut.
+// A write that fails is said on stderr at once (the first failure of each pair, with the file
+// and the error), and counted.
+//
 // No DDS here: qrecover_recorder_main.cpp feeds it, the unit tests too.
 #include <cstdint>
 #include <cstdio>
@@ -43,6 +50,8 @@ struct RecorderStats {
   std::uint64_t files_opened = 0;    ///< pairs
   std::uint64_t files_deleted = 0;   ///< pairs, for the total cap
   std::uint64_t write_errors = 0;
+  std::uint64_t syncs = 0;            ///< fsyncs of the pair's files (both count as one)
+  std::uint64_t directory_syncs = 0;  ///< fsyncs of the directory
 };
 
 class FlightRecorder {
@@ -80,6 +89,9 @@ class FlightRecorder {
   void writeCycleLine(const std::string& line);
   void writeEventsUpTo(std::int64_t time_ns, bool all);
   bool put(std::FILE* file, const std::string& text);
+  void syncFiles();
+  void syncDirectory();
+  void writeFailed(std::FILE* file);
   [[nodiscard]] std::string header(const char* kind, const char* why, std::int64_t time_ns) const;
 
   RecorderLimits limits_;
@@ -87,10 +99,12 @@ class FlightRecorder {
   std::FILE* cycles_file_ = nullptr;
   std::FILE* events_file_ = nullptr;
   std::filesystem::path cycles_path_;
-  std::uint64_t number_ = 0;  ///< of the open pair
-  std::uint64_t bytes_ = 0;   ///< in the open pair
-  std::uint64_t flight_ = 0;  ///< armings seen (0: before the first)
-  std::uint64_t part_ = 0;    ///< of the flight
+  std::filesystem::path events_path_;
+  bool write_failure_said_ = false;  ///< for the open pair
+  std::uint64_t number_ = 0;         ///< of the open pair
+  std::uint64_t bytes_ = 0;          ///< in the open pair
+  std::uint64_t flight_ = 0;         ///< armings seen (0: before the first)
+  std::uint64_t part_ = 0;           ///< of the flight
   bool have_cycle_ = false;
   daemon::CycleRecord last_cycle_{};
   std::uint64_t last_ring_dropped_ = 0;
