@@ -1,7 +1,7 @@
 # qrecover-recorder: its files without DDS (unit), and the program itself over Cyclone DDS on
 # the loopback interface with the project's publisher (host: Cyclone runs on lo without the VM).
 qrecover_add_gtest(flight_recorder_test
-  SOURCES FlightRecorderTest.cpp
+  SOURCES FlightRecorderTest.cpp WriterTrustTest.cpp
   LIBS qrecover_recorder
   LABELS unit)
 

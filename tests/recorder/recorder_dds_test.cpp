@@ -189,13 +189,13 @@ TEST(RecorderDds, EveryCycleAndEventLandsInFlightFilesWithTheHeader) {
   std::filesystem::remove_all(base);
 }
 
-// Another local user's writer on the same topics (any process may write rt/qrecover/*): it never
-// published the daemon's Info_, and a flood of its armings must not make the total cap delete
-// the recorded flight of the real publisher.
-dds_entity_t fakeStateWriter(dds_entity_t participant) {
-  const dds_entity_t topic = dds_create_topic(participant, &qrecover_msgs_msg_dds__State__desc,
-                                              qrecover::telemetry::kStateTopic, nullptr, nullptr);
-  dds_qos_t* qos = qrecover::telemetry::stateQos();
+// Another local user's writer on the same topics (any process may write rt/qrecover/*), while
+// the daemon flies: it publishes an Info_ of its own (another configuration's hash) and floods
+// armings, and the total cap must not delete the recorded flight of the real publisher.
+template <class T>
+dds_entity_t fakeWriter(dds_entity_t participant, const dds_topic_descriptor_t* type,
+                        const char* name, dds_qos_t* qos) {
+  const dds_entity_t topic = dds_create_topic(participant, type, name, nullptr, nullptr);
   const dds_entity_t writer = dds_create_writer(participant, topic, qos, nullptr);
   dds_delete_qos(qos);
   return writer;
@@ -215,56 +215,67 @@ bool waitForReader(dds_entity_t writer, std::chrono::seconds timeout) {
 }
 
 TEST(RecorderDds, AFloodFromAnotherWriterNeverEvictsTheRecordedFlight) {
-  const auto base = std::filesystem::temp_directory_path() /
-                    ("recorder-flood-test-" + std::to_string(getpid()));
+  const auto base =
+      std::filesystem::temp_directory_path() / ("recorder-flood-test-" + std::to_string(getpid()));
   std::filesystem::remove_all(base);
   std::filesystem::create_directories(base);
   const auto dir = base / "recordings";
+  const auto config = base / "qrecoverd.toml";
+  std::ofstream(config) << "[dds]\nstate_batch = 10\n";
   const std::uint32_t domain = testDomain() + 1;
   qrecover::testing::Subprocess recorder(
       {QRECOVER_RECORDER_PATH, "--dir", dir.string(), "--domain", std::to_string(domain),
-       "--interface", "lo", "--file-cap-kib", "64", "--total-cap-kib", "256"},
+       "--interface", "lo", "--file-cap-kib", "64", "--total-cap-kib", "256", "--config",
+       config.string()},
       (base / "recorder.log").string());
   ASSERT_TRUE(recorder.waitForOutput("recording into", 10s)) << recorder.output();
 
-  // The real flight: the project's publisher, disarmed, armed from cycle 100 to 199, disarmed.
-  {
-    qrecover::telemetry::DdsPublisherOptions options;
-    options.domain_id = domain;
-    options.interface = "lo";
-    options.state_batch = 10;
-    options.config_hash = "fnv1a64:00000000000000aa";
-    std::string error;
-    auto publisher = qrecover::telemetry::DdsPublisher::create(options, error);
-    ASSERT_TRUE(publisher) << error;
-    const auto deadline = std::chrono::steady_clock::now() + 20s;
-    std::uint64_t n = 0;
-    for (; qrecover::recorder::recordingPairs(dir).empty() && n < 50 &&
-           std::chrono::steady_clock::now() < deadline;
-         ++n) {
-      publisher->consume(Record::of(cycle(n)));  // stateAt(n < 3000): disarmed
-      std::this_thread::sleep_for(n % 10 == 9 ? 50ms : 0ms);
-    }
-    ASSERT_FALSE(qrecover::recorder::recordingPairs(dir).empty()) << recorder.output();
-    for (std::uint64_t end = n + 300; n < end; ++n) {
-      CycleRecord r = cycle(n);
-      r.state = n >= 100 && n < 200 ? VehicleState::kArmed : VehicleState::kDisarmed;
-      publisher->consume(Record::of(r));
-      std::this_thread::sleep_for(n % 10 == 9 ? 2ms : 0ms);
-    }
-    publisher->finish(DDS_SECS(1));
-    std::this_thread::sleep_for(500ms);
+  // The real flight: the project's publisher, disarmed, armed for 100 cycles, disarmed.
+  qrecover::telemetry::DdsPublisherOptions options;
+  options.domain_id = domain;
+  options.interface = "lo";
+  options.state_batch = 10;
+  options.config_path = config.string();
+  options.config_hash = qrecover::telemetry::configFileHash(config.string());
+  std::string error;
+  auto publisher = qrecover::telemetry::DdsPublisher::create(options, error);
+  ASSERT_TRUE(publisher) << error;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  std::uint64_t n = 0;
+  for (; qrecover::recorder::recordingPairs(dir).empty() && n < 50 &&
+         std::chrono::steady_clock::now() < deadline;
+       ++n) {
+    publisher->consume(Record::of(cycle(n)));  // stateAt(n < 3000): disarmed
+    std::this_thread::sleep_for(n % 10 == 9 ? 50ms : 0ms);
   }
+  ASSERT_FALSE(qrecover::recorder::recordingPairs(dir).empty()) << recorder.output();
+  const std::uint64_t armed_from = n + 100;
+  for (const std::uint64_t end = n + 300; n < end; ++n) {
+    CycleRecord r = cycle(n);
+    r.state =
+        n >= armed_from && n < armed_from + 100 ? VehicleState::kArmed : VehicleState::kDisarmed;
+    publisher->consume(Record::of(r));
+    std::this_thread::sleep_for(n % 10 == 9 ? 2ms : 0ms);
+  }
+  std::this_thread::sleep_for(500ms);
   const auto real_pairs = qrecover::recorder::recordingPairs(dir);
   ASSERT_GE(real_pairs.size(), 2U) << recorder.output();  // the start and the flight
 
-  // The flood: an arming in every sample, 200 flights of 10 cycles.
-  auto fake = std::make_unique<qrecover::telemetry::DdsParticipant>(
-      domain, "lo", qrecover::telemetry::DdsRole::kReader);
-  ASSERT_TRUE(fake->ok()) << fake->error();
-  const dds_entity_t writer = fakeStateWriter(fake->handle());
-  ASSERT_GT(writer, 0);
+  // The flood: its own Info_, then an arming in every sample, 200 flights of 10 cycles.
+  qrecover::telemetry::DdsParticipant fake(domain, "lo", qrecover::telemetry::DdsRole::kReader);
+  ASSERT_TRUE(fake.ok()) << fake.error();
+  const dds_entity_t info_writer = fakeWriter<qrecover::telemetry::InfoMsg>(
+      fake.handle(), &qrecover_msgs_msg_dds__Info__desc, qrecover::telemetry::kInfoTopic,
+      qrecover::telemetry::latchedQos());
+  const dds_entity_t writer = fakeWriter<qrecover::telemetry::StateMsg>(
+      fake.handle(), &qrecover_msgs_msg_dds__State__desc, qrecover::telemetry::kStateTopic,
+      qrecover::telemetry::stateQos());
   ASSERT_TRUE(waitForReader(writer, 10s));
+  ASSERT_TRUE(waitForReader(info_writer, 10s));
+  qrecover::telemetry::InfoMsg info{};
+  qrecover::telemetry::copyBounded(info.config_hash, "fnv1a64:00000000000000aa");
+  info.pid = getpid();
+  ASSERT_EQ(dds_write(info_writer, &info), DDS_RETCODE_OK);
   qrecover::telemetry::CycleMsg cycles[10]{};
   qrecover::telemetry::StateMsg sample{};
   sample.cycles._buffer = cycles;
@@ -281,9 +292,9 @@ TEST(RecorderDds, AFloodFromAnotherWriterNeverEvictsTheRecordedFlight) {
     std::this_thread::sleep_for(2ms);
   }
   std::this_thread::sleep_for(1s);
+  publisher->finish(DDS_SECS(1));
   recorder.signal(SIGTERM);
   ASSERT_TRUE(recorder.wait(10s).has_value());
-  fake.reset();
 
   const auto after = qrecover::recorder::recordingPairs(dir);
   for (const auto& [number, bytes] : real_pairs) {
@@ -293,6 +304,10 @@ TEST(RecorderDds, AFloodFromAnotherWriterNeverEvictsTheRecordedFlight) {
         << " pairs now, the first " << (after.empty() ? 0 : after.front().first) << "\n"
         << recorder.output();
   }
+  EXPECT_NE(recorder.output().find("not recording the samples of participant"), std::string::npos)
+      << recorder.output();
+  EXPECT_NE(recorder.output().find(" samples of 1 other writers not recorded"), std::string::npos)
+      << recorder.output();
   std::filesystem::remove_all(base);
 }
 

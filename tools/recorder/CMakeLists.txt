@@ -1,5 +1,5 @@
 # qrecover-recorder: the onboard recorder, a Cyclone DDS subscriber writing flight files.
-add_library(qrecover_recorder STATIC FlightRecorder.cpp RecorderOptions.cpp)
+add_library(qrecover_recorder STATIC FlightRecorder.cpp RecorderOptions.cpp WriterTrust.cpp)
 qrecover_target_defaults(qrecover_recorder)
 target_link_libraries(qrecover_recorder PUBLIC qrecover_cycle_csv)
 

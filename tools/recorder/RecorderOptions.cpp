@@ -25,14 +25,16 @@ bool integerIn(const std::string& option, const std::string& text, std::uint64_t
 
 const char* const kRecorderUsage =
     "usage: qrecover-recorder [--dir DIR] [--file-cap-kib N] [--total-cap-kib N]\n"
-    "                         [--domain N] [--interface IF]\n"
+    "                         [--domain N] [--interface IF] [--config FILE]\n"
     "  --dir DIR           where the recordings go (default /var/lib/qrecover-recordings)\n"
     "  --file-cap-kib N    a file pair (cycles and events) at most N KiB, [64, 1073741824]\n"
     "                      (262144: 256 MiB)\n"
     "  --total-cap-kib N   the directory's recordings at most N KiB, [64, 17179869184] and at\n"
     "                      least the file cap (4194304: 4 GiB); the oldest are deleted first\n"
     "  --domain N          DDS domain id, [0, 232] (0), as [dds] domain_id\n"
-    "  --interface IF      DDS network interface (lo); \"\" leaves it to CYCLONEDDS_URI\n";
+    "  --interface IF      DDS network interface (lo); \"\" leaves it to CYCLONEDDS_URI\n"
+    "  --config FILE       qrecoverd's configuration: only a writer whose Info_ carries its\n"
+    "                      hash is recorded as the daemon (without: the first Info_'s writer)\n";
 
 ParsedOptions parseRecorderOptions(const std::vector<std::string>& args) {
   ParsedOptions parsed;
@@ -45,7 +47,8 @@ ParsedOptions parseRecorderOptions(const std::vector<std::string>& args) {
       continue;
     }
     const bool takes_value = arg == "--dir" || arg == "--file-cap-kib" ||
-                             arg == "--total-cap-kib" || arg == "--domain" || arg == "--interface";
+                             arg == "--total-cap-kib" || arg == "--domain" ||
+                             arg == "--interface" || arg == "--config";
     if (!takes_value) {
       errors.push_back(arg + ": unknown option");
       continue;
@@ -73,6 +76,8 @@ ParsedOptions parseRecorderOptions(const std::vector<std::string>& args) {
       if (integerIn(arg, value, 0, 232, "", n, errors)) {
         o.domain_id = static_cast<std::uint32_t>(n);
       }
+    } else if (arg == "--config") {
+      o.config_path = value;
     } else {
       o.interface = value;
     }

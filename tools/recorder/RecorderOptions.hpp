@@ -13,6 +13,7 @@ struct RecorderOptions {
   RecorderLimits limits{.directory = "/var/lib/qrecover-recordings"};
   std::uint32_t domain_id = 0;   ///< [0, 232], as [dds] domain_id
   std::string interface = "lo";  ///< as [dds] interface; "" leaves it to CYCLONEDDS_URI
+  std::string config_path;       ///< qrecoverd's configuration, whose hash names the daemon
   bool help = false;
 };
 
