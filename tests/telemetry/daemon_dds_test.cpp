@@ -13,6 +13,8 @@
 //    gap (the late one from the transient-local history), among them the arming, the collision,
 //    the recovery modes and the disarming;
 //  - health: its counts agree with what the subscriber saw; info: the configuration's hash.
+// And: with the daemon's DDS ports held by another process, the daemon starts and runs without
+// telemetry (qrecoverctl status says so), and its telemetry comes up once they are free.
 // Timing in the VM is poor: the test asserts accounting, never timing.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -35,6 +37,7 @@
 #include "tests/support/CsvTable.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
+#include "tests/telemetry/PortSquatter.hpp"
 
 namespace {
 
@@ -327,6 +330,64 @@ TEST(DaemonDdsTelemetry, EveryCycleAndEveryEventOfACollisionRunReachPlainSubscri
     EXPECT_EQ(number(info, "state_batch"), kStateBatch);
     EXPECT_GT(number(info, "realtime_ns"), number(info, "monotonic_ns"));
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(DaemonDdsTelemetry, TheDaemonRunsWhileItsDdsPortIsHeldAndPublishesOnceItIsFree) {
+  if (!VcanLink::available() || !std::filesystem::exists("/dev/cuse")) {
+    GTEST_SKIP() << "needs vcan and /dev/cuse: run in tools/vm-run";
+  }
+  VcanLink link("vcdds1");
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("qrecover-dds-held-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir / "listener");
+  const std::string config = (dir / "qrecoverd.toml").string();
+  const std::string socket = (dir / "control.sock").string();
+  const int domain = 1 + static_cast<int>(getpid() % 200);
+  {
+    std::ofstream out(config);
+    out << "[can]\ninterface = \"vcdds1\"\n[esc]\nstatus_timeout_ms = 1000\n"
+        << "[command]\nsocket_path = \"" << socket << "\"\ngroup = \"root\"\n"
+        << "[imu]\nspi_device = \"/dev/spidev-qrheld-" << getpid() << "\"\n"
+        << "[dds]\ndomain_id = " << domain << "\ninterface = \"lo\"\n";
+  }
+  // Another (root) process holds the daemon's discovery and data ports: 410 + 2 domain, + 1.
+  qrecover::testing::PortSquatter squatter({410 + 2 * domain, 411 + 2 * domain});
+  ASSERT_EQ(squatter.held(), 2U);
+  Subprocess emulator(
+      {QRECOVER_EMU_PATH, "--config", config, "--scenario", QRECOVER_SCENARIOS "/hover.toml"},
+      (dir / "emu.log").string());
+  ASSERT_TRUE(emulator.waitForOutput("ready on", 30s)) << emulator.output();
+  Subprocess daemon({QRECOVERD_PATH, "--config", config}, (dir / "daemon.log").string());
+  ASSERT_TRUE(daemon.waitForOutput("running on", 20s)) << daemon.output();
+  ASSERT_TRUE(daemon.waitForOutput("cannot start DDS telemetry", 20s)) << daemon.output();
+  const auto status = [&] {
+    return runProgram({QRECOVERCTL_PATH, "--socket", socket, "status"}, 10s).output;
+  };
+  std::string line = status();
+  EXPECT_NE(line.find(" telemetry=down"), std::string::npos) << line;
+  const auto cycle_of = [](const std::string& text) {
+    const auto at = text.find(" cycle=");
+    return at == std::string::npos ? -1LL : std::stoll(text.substr(at + 7));
+  };
+  const long long cycle_before = cycle_of(line);
+  std::this_thread::sleep_for(1s);
+  EXPECT_GT(cycle_of(status()), cycle_before) << "the loop runs on";
+
+  squatter.release();
+  ASSERT_TRUE(daemon.waitForOutput("DDS telemetry up after", 30s)) << daemon.output();
+  line = status();
+  EXPECT_NE(line.find(" telemetry=up"), std::string::npos) << line;
+  Subprocess listener({TELEMETRY_LISTENER_PATH, "--domain", std::to_string(domain), "--interface",
+                       "lo", "--out", (dir / "listener").string()},
+                      (dir / "listener.log").string());
+  EXPECT_TRUE(listener.waitForOutput("info ", 30s)) << listener.output();
+  listener.signal(SIGTERM);
+  listener.wait(20s);
+  daemon.signal(SIGTERM);
+  EXPECT_EQ(daemon.wait(30s), 0) << daemon.output();
+  emulator.signal(SIGTERM);
+  emulator.wait(20s);
   std::filesystem::remove_all(dir);
 }
 
