@@ -15,7 +15,8 @@ class PortSquatter {
  public:
   explicit PortSquatter(const std::vector<int>& ports) {
     for (const int port : ports) {
-      const int fd = socket(AF_INET, SOCK_DGRAM, 0);
+      // Close-on-exec: a child started meanwhile (the daemon under test) must not hold them.
+      const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
       sockaddr_in address{};
       address.sin_family = AF_INET;
       address.sin_port = htons(static_cast<std::uint16_t>(port));

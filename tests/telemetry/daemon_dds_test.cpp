@@ -49,9 +49,10 @@ using qrecover::testing::VcanLink;
 
 constexpr long long kStateBatch = 10;
 
-std::map<std::string, std::string> readKeyValues(const std::filesystem::path& path) {
+// key=value lines (the listener's files, qrecoverctl status).
+std::map<std::string, std::string> readKeyValuesOf(const std::string& text) {
   std::map<std::string, std::string> out;
-  std::ifstream in(path);
+  std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
     const auto eq = line.find('=');
@@ -60,6 +61,13 @@ std::map<std::string, std::string> readKeyValues(const std::filesystem::path& pa
     }
   }
   return out;
+}
+
+std::map<std::string, std::string> readKeyValues(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return readKeyValuesOf(text.str());
 }
 
 long long number(const std::map<std::string, std::string>& values, const std::string& key) {
@@ -361,23 +369,20 @@ TEST(DaemonDdsTelemetry, TheDaemonRunsWhileItsDdsPortIsHeldAndPublishesOnceItIsF
   Subprocess daemon({QRECOVERD_PATH, "--config", config}, (dir / "daemon.log").string());
   ASSERT_TRUE(daemon.waitForOutput("running on", 20s)) << daemon.output();
   ASSERT_TRUE(daemon.waitForOutput("cannot start DDS telemetry", 20s)) << daemon.output();
+  // qrecoverctl prints the status one key=value a line.
   const auto status = [&] {
-    return runProgram({QRECOVERCTL_PATH, "--socket", socket, "status"}, 10s).output;
+    return readKeyValuesOf(
+        runProgram({QRECOVERCTL_PATH, "--socket", socket, "status"}, 10s).output);
   };
-  std::string line = status();
-  EXPECT_NE(line.find(" telemetry=down"), std::string::npos) << line;
-  const auto cycle_of = [](const std::string& text) {
-    const auto at = text.find(" cycle=");
-    return at == std::string::npos ? -1LL : std::stoll(text.substr(at + 7));
-  };
-  const long long cycle_before = cycle_of(line);
+  auto values = status();
+  EXPECT_EQ(values["telemetry"], "down");
+  const long long cycle_before = number(values, "cycle");
   std::this_thread::sleep_for(1s);
-  EXPECT_GT(cycle_of(status()), cycle_before) << "the loop runs on";
+  EXPECT_GT(number(status(), "cycle"), cycle_before) << "the loop runs on";
 
   squatter.release();
   ASSERT_TRUE(daemon.waitForOutput("DDS telemetry up after", 30s)) << daemon.output();
-  line = status();
-  EXPECT_NE(line.find(" telemetry=up"), std::string::npos) << line;
+  EXPECT_EQ(status()["telemetry"], "up");
   Subprocess listener({TELEMETRY_LISTENER_PATH, "--domain", std::to_string(domain), "--interface",
                        "lo", "--out", (dir / "listener").string()},
                       (dir / "listener.log").string());
