@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "tests/support/CsvTable.hpp"
+#include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 #include "tests/telemetry/PortSquatter.hpp"
@@ -190,7 +191,8 @@ TEST(DaemonDdsTelemetry, EveryCycleAndEveryEventOfACollisionRunReachPlainSubscri
     out << "[can]\ninterface = \"vcdds0\"\n[esc]\nstatus_timeout_ms = 1000\n"
         << "[command]\nsocket_path = \"" << socket << "\"\ngroup = \"root\"\n"
         << "setpoint_timeout_ms = 1000\n"
-        << "[imu]\nspi_device = \"/dev/spidev-qrdds-" << getpid() << "\"\n"
+        << qrecover::testing::shippedGuardTableToml() << "[imu]\nspi_device = \"/dev/spidev-qrdds-"
+        << getpid() << "\"\n"
         << "gyro_calibration_s = 0.5\n"
         << "[dds]\ndomain_id = " << domain << "\ninterface = \"lo\"\nstate_batch = " << kStateBatch
         << "\n";
@@ -356,7 +358,8 @@ TEST(DaemonDdsTelemetry, TheDaemonRunsWhileItsDdsPortIsHeldAndPublishesOnceItIsF
     std::ofstream out(config);
     out << "[can]\ninterface = \"vcdds1\"\n[esc]\nstatus_timeout_ms = 1000\n"
         << "[command]\nsocket_path = \"" << socket << "\"\ngroup = \"root\"\n"
-        << "[imu]\nspi_device = \"/dev/spidev-qrheld-" << getpid() << "\"\n"
+        << qrecover::testing::shippedGuardTableToml() << "[imu]\nspi_device = \"/dev/spidev-qrheld-"
+        << getpid() << "\"\n"
         << "[dds]\ndomain_id = " << domain << "\ninterface = \"lo\"\n";
   }
   // Another (root) process holds the daemon's discovery and data ports: 410 + 2 domain, + 1.
