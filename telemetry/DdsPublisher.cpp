@@ -121,7 +121,8 @@ std::unique_ptr<DdsPublisher> DdsPublisher::create(const DdsPublisherOptions& op
 }
 
 bool DdsPublisher::open(std::string& error) {
-  participant_ = std::make_unique<DdsParticipant>(options_.domain_id, options_.interface);
+  participant_ =
+      std::make_unique<DdsParticipant>(options_.domain_id, options_.interface, DdsRole::kPublisher);
   if (!participant_->ok()) {
     error = participant_->error();
     return false;
@@ -209,7 +210,7 @@ void DdsPublisher::onCycle(const daemon::CycleRecord& record) {
 }
 
 void DdsPublisher::onEvent(const daemon::EventRecord& record) {
-  toEventMsg(record, counters_.events_received, event_);
+  toEventMsg(record, event_);
   ++counters_.events_received;
   if (dds_write(event_writer_, &event_) == DDS_RETCODE_OK) {
     ++counters_.events_written;
@@ -252,6 +253,8 @@ void DdsPublisher::writeHealth() {
   health_.health_write_failures = counters_.health_write_failures;
   health_.state_readers = matchedReaders(state_writer_);
   health_.event_readers = matchedReaders(event_writer_);
+  health_.start_failures = options_.start_failures;
+  health_.start_delay_ns = options_.start_delay_ns;
   if (dds_write(health_writer_, &health_) == DDS_RETCODE_OK) {
     ++counters_.health_samples_written;
   } else {

@@ -79,7 +79,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
   const auto config = std::filesystem::temp_directory_path() /
                       ("qrecover-dds-test-" + std::to_string(getpid()) + ".toml");
   std::ofstream(config) << "[dds]\nstate_batch = 10\n";
-  DdsParticipant reader_side(testDomain(), "lo");
+  DdsParticipant reader_side(testDomain(), "lo", DdsRole::kReader);
   ASSERT_TRUE(reader_side.ok()) << reader_side.error();
   const dds_entity_t pp = reader_side.handle();
   const dds_entity_t state_reader =
@@ -112,6 +112,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
       EventRecord e{};
       e.kind = n == 5 ? EventKind::kStateChanged : EventKind::kCollision;
       e.time_ns = cycle(n).time_ns;
+      e.seq = n == 5 ? 0 : 2;  // as the loop numbered them: event 1 was the one dropped
       publisher->consume(Record::of(e));
     }
   }
@@ -140,7 +141,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
   ASSERT_EQ(events.size(), 2U);
   EXPECT_EQ(events[0].seq, 0U);
   EXPECT_STREQ(events[0].kind_name, "state_changed");
-  EXPECT_EQ(events[1].seq, 1U);
+  EXPECT_EQ(events[1].seq, 2U);  // the loop's number: the dropped event is a gap
   EXPECT_STREQ(events[1].kind_name, "collision");
 
   // A reader that joins now still gets every event, the newest Health_ and the Info_.
@@ -178,7 +179,7 @@ TEST(DdsPublisher, PublishesEveryCycleInNumberedBatchesAndEveryEventForLateReade
 }
 
 TEST(DdsPublisher, StateLiteIsDecimatedByTheRecordsTime) {
-  DdsParticipant reader_side(testDomain(), "lo");
+  DdsParticipant reader_side(testDomain(), "lo", DdsRole::kReader);
   ASSERT_TRUE(reader_side.ok()) << reader_side.error();
   const dds_entity_t lite = readerOf(reader_side.handle(), &qrecover_msgs_msg_dds__Cycle__desc,
                                      kStateLiteTopic, deepQos(false));
