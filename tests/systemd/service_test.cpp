@@ -400,12 +400,13 @@ TEST_F(ServiceUnderSystemd, ActiveOnlyOnceTheImuAndEveryEscReportAndStopEndsWith
   arm();
   const RunResult shown = ctl({"status"});
   EXPECT_NE(shown.output.find("state=armed"), std::string::npos) << shown.output;
-  // It runs as qrecoverd, not root, and without capabilities.
+  // It runs as qrecoverd, not root, with one capability: CAP_NET_BIND_SERVICE (bit 10) for the
+  // DDS discovery port below 1024 that no other user can take (docs/TELEMETRY.md).
   const std::string pid = property("MainPID");
   const RunResult owner = sh("ps -o user= -p " + pid);
   EXPECT_EQ(trimmed(owner.output), "qrecoverd");
   const RunResult caps = sh("grep CapEff /proc/" + pid + "/status");
-  EXPECT_NE(caps.output.find("0000000000000000"), std::string::npos) << caps.output;
+  EXPECT_NE(caps.output.find("0000000000000400"), std::string::npos) << caps.output;
   // The loop runs SCHED_FIFO all the same (its thread at loop.priority 80).
   const RunResult policy = sh("ps -L -o cls=,rtprio= -p " + pid + " | grep -c '^ *FF *80'");
   EXPECT_EQ(trimmed(policy.output), "1") << sh("ps -L -o tid,cls,rtprio,comm -p " + pid).output;
