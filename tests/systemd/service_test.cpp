@@ -179,11 +179,11 @@ class ServiceUnderSystemd : public ::testing::Test {
         sh("install -D -m 755 " QRECOVERD_TEST_HOOKS_PATH " " + std::string(kTestHooksDaemon));
     ASSERT_EQ(hooks.status, 0) << hooks.output;
     ASSERT_EQ(sh("systemd-sysusers").status, 0);
-    // The package's udev rules apply at boot; here they arrived after it.
-    const RunResult udev =
-        sh("udevadm control --reload && udevadm trigger --settle "
-           "/sys/devices/virtual/misc/cpu_dma_latency");
-    ASSERT_EQ(udev.status, 0) << udev.output;
+    // What the package's udev rule (systemd/udev/60-qrecover-cpu-dma-latency.rules) does at boot
+    // on a vehicle; the VM runs the host's userland, which has no udev.
+    const RunResult latency =
+        sh("chgrp qrecover /dev/cpu_dma_latency && chmod 0660 /dev/cpu_dma_latency");
+    ASSERT_EQ(latency.status, 0) << latency.output;
     {
       std::ofstream config("/etc/qrecover/qrecoverd.toml");
       config << "# The test VM: generous timeouts (its timing is poor).\n"
