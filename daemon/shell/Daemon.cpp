@@ -122,7 +122,6 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   ServiceSupervisor supervisor(
       {.flight_state_path = runtime_directory.empty() ? "" : runtime_directory + "/flight-state",
        .hover_thrust_n = core_config.hover_thrust_n});
->>>>>>> h-resume
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
   // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
   // or another airframe than this config, and the daemon does not start (it could not arm).
