@@ -137,12 +137,20 @@ std::vector<TraceLine> readTrace(const std::string& path) {
 void expectEscsStoppedOnTheirTimeout(const std::string& trace_path, std::int64_t last_command_ns,
                                      std::int64_t next_ns) {
   std::map<int, std::vector<TraceLine>> after;  // node -> changes after the last command
+  std::string around;                           // the trace near the gap, for a failure's message
   for (const TraceLine& line : readTrace(trace_path)) {
     if (line.time_ns > last_command_ns && line.time_ns < next_ns) {
       after[line.node].push_back(line);
     }
+    if (line.time_ns > last_command_ns - 1'000'000'000 && line.time_ns < next_ns + 1'000'000'000) {
+      around += std::to_string(line.time_ns - last_command_ns) + " ns: ESC " +
+                std::to_string(line.node) + " -> " + std::to_string(line.output) + " (" +
+                line.reason + ")\n";
+    }
   }
-  ASSERT_EQ(after.size(), 4U) << "every ESC stops once the commands stop";
+  ASSERT_EQ(after.size(), 4U) << "every ESC stops once the commands stop; the next daemon spoke "
+                              << next_ns - last_command_ns << " ns after the last command\n"
+                              << around;
   for (const auto& [node, changes] : after) {
     ASSERT_EQ(changes.size(), 1U) << "ESC " << node << ": one change, to zero";
     EXPECT_EQ(changes[0].output, 0) << "ESC " << node;
