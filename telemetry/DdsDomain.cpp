@@ -109,8 +109,8 @@ bool isInterface(const std::string& selected, const std::string& interface) {
     char text[INET6_ADDRSTRLEN] = {};
     const int family = a->ifa_addr->sa_family;
     const void* address =
-        family == AF_INET    ? static_cast<const void*>(
-                                &reinterpret_cast<const sockaddr_in*>(a->ifa_addr)->sin_addr)
+        family == AF_INET
+            ? static_cast<const void*>(&reinterpret_cast<const sockaddr_in*>(a->ifa_addr)->sin_addr)
         : family == AF_INET6 ? static_cast<const void*>(
                                    &reinterpret_cast<const sockaddr_in6*>(a->ifa_addr)->sin6_addr)
                              : nullptr;
@@ -151,15 +151,13 @@ std::vector<std::string> interfacesSelectedBy(const std::string& uri) {
   return selected;
 }
 
-std::string cycloneConfig(const std::string& interface, DdsRole role,
-                          const std::string& user_uri) {
+std::string cycloneConfig(const std::string& interface, DdsRole role, const std::string& user_uri) {
   if (interface.empty()) {
     return user_uri;
   }
   const std::vector<std::string> selected = interfacesSelectedBy(user_uri);
-  const bool user_selects = std::any_of(selected.begin(), selected.end(), [&](const auto& s) {
-    return isInterface(s, interface);
-  });
+  const bool user_selects = std::any_of(selected.begin(), selected.end(),
+                                        [&](const auto& s) { return isInterface(s, interface); });
   // Loopback has no multicast: say so rather than have Cyclone warn at every start, and discover
   // by unicast (loopbackDiscovery).
   const bool loopback = interface == "lo";

@@ -20,8 +20,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     qrecover::fuzz::require(error.line >= 1 && error.line <= lines);
     qrecover::fuzz::require(error.column >= 1);
     qrecover::fuzz::require(!error.message.empty());
-    qrecover::fuzz::require(error.toString().rfind("fuzz.toml:" + std::to_string(error.line) + ":",
-                                                   0) == 0);
+    qrecover::fuzz::require(
+        error.toString().rfind("fuzz.toml:" + std::to_string(error.line) + ":", 0) == 0);
   }
   return 0;
 }

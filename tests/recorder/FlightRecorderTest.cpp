@@ -208,9 +208,8 @@ TEST_F(FlightRecorderTest, EveryNewPairIsSyncedIntoItsDirectoryAndTheTransitions
                   .kind = daemon::EventKind::kStateChanged,
                   .to = VehicleState::kArmed},
                  0);
-  recorder.event({.time_ns = cycle(1, VehicleState::kArmed).time_ns,
-                  .kind = daemon::EventKind::kEscFresh},
-                 1);
+  recorder.event(
+      {.time_ns = cycle(1, VehicleState::kArmed).time_ns, .kind = daemon::EventKind::kEscFresh}, 1);
   recorder.cycles(1, 0, {cycle(1, VehicleState::kArmed)});  // a second pair
   EXPECT_EQ(recorder.stats().directory_syncs, 2U);
   EXPECT_EQ(recorder.stats().syncs, syncs + 2);  // the first pair's close, the state change
