@@ -12,8 +12,7 @@ add_custom_target(tsan_tests)
 # aarch64): the DroneCAN codec and the CAN transport's pure parts, the
 # configuration, the IMU driver and its FIFO parsing, the estimator and the
 # collision detector, the controller and the allocation, the loop core, the
-# guard-table loader with the shipped table, the command protocol and the
-# flight-state file; and that the
+# guard-table loader with the shipped table and the command protocol; and that the
 # estimator allocates nothing there either. Left to amd64: the long closed-loop
 # simulations (paper experiments, Monte Carlo, falsification: minutes under
 # emulation, and the plant is a bench tool), the reachability solver (offline, on
@@ -23,11 +22,13 @@ add_custom_target(tsan_tests)
 # programs of the build (no binfmt_misc for arm64 here), the other allocation
 # tests (a property of the code paths, not of the CPU), and the telemetry tests
 # (their in-process DDS publisher tests did not finish in 10 minutes under
-# qemu-user; not yet understood).
+# qemu-user; not yet understood), and the flight-state file's tests (their FIFO test spun at
+# 100 % CPU for over 10 minutes under qemu-user, in a thread blocked on the FIFO's open; natively
+# it returns at once; not yet understood: the state file's parser is fuzzed instead).
 set(QRECOVER_ARM64_TESTS
   dronecan_test can_transport_test config_test icm42688_test estimation_test
   estimation_alloc_test collision_detector_test control_test loop_core_test recovery_guard_test
-  command_protocol_test flight_state_test)
+  command_protocol_test)
 add_custom_target(arm64_tests)
 
 # qrecover_add_gtest(NAME SOURCES a.cpp ... LIBS lib ... [LABELS l ...])
