@@ -211,7 +211,16 @@ TEST(DaemonDdsTelemetry, EveryCycleAndEveryEventOfACollisionRunReachPlainSubscri
   Subprocess daemon({QRECOVERD_PATH, "--config", config}, (dir / "daemon.log").string());
   ASSERT_TRUE(daemon.waitForOutput("running on", 20s)) << daemon.output();
   ASSERT_TRUE(daemon.waitForOutput("imu_status_changed ready", 30s)) << daemon.output();
-  const auto arm = runProgram({QRECOVERCTL_PATH, "--socket", socket, "arm"}, 10s);
+  // Arming also waits for the daemon to have listened to the bus for another master (1.1 s from
+  // its start, docs/FAULTS.md), which the VM may not have done by the IMU's ready.
+  qrecover::testing::RunResult arm;
+  for (int attempt = 0; attempt < 50; ++attempt) {
+    arm = runProgram({QRECOVERCTL_PATH, "--socket", socket, "arm"}, 10s);
+    if (arm.status == 0 || arm.output.find("bus-listening") == std::string::npos) {
+      break;
+    }
+    std::this_thread::sleep_for(200ms);
+  }
   ASSERT_EQ(arm.status, 0) << arm.output << daemon.output();
   // Level hover (nose east, as the scenario starts), 0.078 of full thrust = m g.
   Subprocess stream({QRECOVERCTL_PATH, "--socket", socket, "setpoint", "--yaw", "90", "--thrust",
