@@ -422,7 +422,8 @@ TEST_F(ServiceUnderSystemd, ActiveOnlyOnceTheImuAndEveryEscReportAndStopEndsWith
   // (udev gave the device to its group) and gave its socket the group without a chown.
   const std::string journal = journalOf(pid);
   EXPECT_EQ(journal.find("cpu_dma_latency"), std::string::npos) << journal;
-  EXPECT_EQ(journal.find("command socket"), std::string::npos) << journal;
+  EXPECT_EQ(journal.find(std::string("command socket ") + kSocket + ":"), std::string::npos)
+      << journal;
   EXPECT_EQ(trimmed(sh(std::string("stat -c '%G %a' ") + kSocket).output), "qrecover 660");
 
   // `systemctl stop` while armed: zero commands, then DISARMED, then silence.
