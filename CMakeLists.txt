@@ -24,6 +24,10 @@ option(QRECOVER_BUILD_TESTS "Build the tests" ON)
 option(QRECOVER_TEST_HOOKS "Also build qrecoverd-test-hooks (never installed)" OFF)
 
 include(cmake/Warnings.cmake)
+# No path of the build machine in what ships: __FILE__ (sd_journal_send's CODE_FILE, for one) and
+# the debug information name the sources from the repository's root, as Debian's
+# dpkg-buildflags does (tests/packaging/check-deb greps the packaged programs for the path).
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/= -ffile-prefix-map=${PROJECT_BINARY_DIR}/=)
 include(cmake/Sanitizers.cmake)
 include(cmake/Testing.cmake)
 
