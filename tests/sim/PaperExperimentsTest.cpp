@@ -10,11 +10,16 @@
 // less and loses less height than the baseline.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "config/Config.hpp"
 #include "config/ShippedConfigFile.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
+#include "tools/sim/ClosedLoopSim.hpp"
 #include "tools/sim/Experiment.hpp"
 
 namespace qrecover::sim {
@@ -72,6 +77,37 @@ TEST(PaperExperiments, TwoMetresPerSecondWithRecovery) {
   EXPECT_LE(guard.table->value(to_recovery.truth), 0.0)
       << "true tilt " << to_recovery.truth.tilt_rad.transpose() << " rad, rate "
       << to_recovery.truth.rate_rad_s.transpose() << " rad/s";
+}
+
+// The 2.0 m/s experiment's vehicle flies nose east (true yaw 90 deg) while its estimator, which has
+// no magnetometer, calls the heading at start 0: the setpoint's yaw 0 in that frame holds the
+// heading it was released with, through the hit and for seconds after the recovery.
+TEST(PaperExperiments, TheVehicleKeepsItsHeadingThroughAndAfterTheRecovery) {
+  ExperimentSpec spec;
+  spec.config = config::defaults();
+  spec.scenario = plant::loadScenario(std::string(QRECOVER_SCENARIOS) + "/wall_2p0.toml");
+  spec.after_s = 6.0;
+  const double start_yaw_deg = spec.scenario.attitude_rad.z() * 57.29578;
+  double last_yaw_deg = 0.0;
+  double late_peak_yaw_rate_deg_s = 0.0;
+  const std::int64_t late_from_ns =
+      ClosedLoopSim::kDefaultStartNs + static_cast<std::int64_t>((spec.hold_s + 3.0) * 1e9);
+  spec.on_step = [&](std::int64_t time_ns, const plant::Quadrotor& quad) {
+    const Eigen::Matrix3d r = quad.state().q_world_from_body.toRotationMatrix();
+    last_yaw_deg = std::atan2(r(1, 0), r(0, 0)) * 57.29578;
+    if (time_ns >= late_from_ns) {
+      const Eigen::Vector3d rate_world = r * quad.state().rate_rad_s;
+      late_peak_yaw_rate_deg_s =
+          std::max(late_peak_yaw_rate_deg_s, std::abs(rate_world.z()) * 57.29578);
+    }
+  };
+  const ExperimentResult r = runExperiment(spec);
+  std::printf(
+      "heading at start %.1f deg, at the end %.1f deg; yaw rate after 3 s at most %.1f deg/s\n",
+      start_yaw_deg, last_yaw_deg, late_peak_yaw_rate_deg_s);
+  ASSERT_TRUE(r.recovered);
+  EXPECT_NEAR(last_yaw_deg, start_yaw_deg, 5.0);
+  EXPECT_LT(late_peak_yaw_rate_deg_s, 5.0);
 }
 
 TEST(PaperExperiments, HalfAMetrePerSecondBaseline) {

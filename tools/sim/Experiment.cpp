@@ -80,8 +80,7 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
   sim_ptr = &sim;
   start_ns = sim.nowNs();
 
-  const daemon::Command setpoint = levelHoverSetpoint(
-      spec.config, spec.yaw_from_scenario ? spec.scenario.attitude_rad.z() : 0.0);
+  const daemon::Command setpoint = levelHoverSetpoint(spec.config, spec.setpoint_yaw_rad);
 
   const auto hold_steps = static_cast<std::int64_t>(spec.hold_s * 1000.0);
   const auto total_steps = hold_steps + static_cast<std::int64_t>(spec.after_s * 1000.0);

@@ -29,8 +29,10 @@ struct ExperimentSpec {
   plant::Scenario scenario;
   double hold_s = 1.5;   ///< held still before the release [s]: > the gyro calibration
   double after_s = 3.0;  ///< flown after the release [s]
-  /// The setpoint's heading [rad]: the scenario's initial yaw unless set.
-  bool yaw_from_scenario = true;
+  /// The setpoint's heading [rad] in the estimator's yaw frame, whose origin is the heading the
+  /// vehicle had when the estimator started (no magnetometer: docs/VEHICLE.md, "The yaw frame"):
+  /// 0 holds the heading it was released with, whatever the scenario's true yaw.
+  double setpoint_yaw_rad = 0.0;
   /// The config's accelerometer calibration set to the scenario's sensor errors, as a bench
   /// calibration would leave it (an uncalibrated 20 mg bias tilts level flight by 1.1 deg and, with
   /// no position control, flies the vehicle back into the wall).
