@@ -36,8 +36,12 @@ TEST_F(CommandAccess, DeniesAUserOutsideTheGroup) {
   EXPECT_EQ(server->stats().denied, 1U);
   EXPECT_EQ(server->stats().connections, 0U);
   EXPECT_NE(warnings().find("denied pid"), std::string::npos) << warnings();
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  EXPECT_TRUE(loop.received().empty()) << "a denied client's arm reached the loop";
+  // A barrier instead of a sleep: root's arm goes through the same ring after the denied one was
+  // answered, so once root has its reply the loop has seen everything that came before it.
+  EXPECT_EQ(requestLine(socket, "arm"), "ok armed");
+  const std::vector<Command> received = loop.received();
+  ASSERT_EQ(received.size(), 1U) << "a denied client's arm reached the loop";
+  EXPECT_EQ(received[0].kind, CommandKind::kArm);
 }
 
 TEST_F(CommandAccess, TheFileModeKeepsOthersOutFirst) {

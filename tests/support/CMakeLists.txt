@@ -1,5 +1,5 @@
 # Helpers shared by the tests (never linked into the product).
-add_library(qrecover_test_support STATIC VcanLink.cpp Subprocess.cpp BusCapture.cpp CsvTable.cpp
+add_library(qrecover_test_support STATIC VcanLink.cpp Subprocess.cpp BusCapture.cpp CsvTable.cpp EscTrace.cpp
   PageFaultSampler.cpp ShippedFiles.cpp)
 qrecover_target_defaults(qrecover_test_support)
 target_link_libraries(qrecover_test_support PUBLIC Threads::Threads PRIVATE qrecover_shipped_config_file)

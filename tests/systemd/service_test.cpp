@@ -29,8 +29,8 @@
 #include "can/dronecan/ArmingStatus.hpp"
 #include "can/dronecan/RawCommand.hpp"
 #include "tests/support/BusCapture.hpp"
-#include "tests/support/CsvTable.hpp"
 #include "tests/support/DaemonBinary.hpp"
+#include "tests/support/EscTrace.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
 
@@ -39,7 +39,6 @@ namespace {
 using namespace std::chrono_literals;
 using qrecover::can::CanFrame;
 using qrecover::testing::BusCapture;
-using qrecover::testing::CsvTable;
 using qrecover::testing::dataTypeOf;
 using qrecover::testing::runProgram;
 using qrecover::testing::RunResult;
@@ -117,35 +116,15 @@ bool armedStatus(const CanFrame& arming_status) {
   return arming_status.data[0] == qrecover::dronecan::ArmingStatus::kStatusFullyArmed;
 }
 
-struct TraceLine {
-  std::int64_t time_ns = 0;
-  int node = 0;
-  int output = 0;
-  std::string reason;
-};
-// qrecover-emu --trace: time_ns,node_id,esc_index,output,reason.
-std::vector<TraceLine> readTrace(const std::string& path) {
-  const CsvTable trace = CsvTable::read(path);
-  const std::size_t time = trace.column("time_ns");
-  const std::size_t node = trace.column("node_id");
-  const std::size_t output = trace.column("output");
-  const std::size_t reason = trace.column("reason");
-  std::vector<TraceLine> lines;
-  for (std::size_t row = 0; row < trace.rows(); ++row) {
-    lines.push_back({trace.integer(row, time), static_cast<int>(trace.integer(row, node)),
-                     static_cast<int>(trace.integer(row, output)), trace.text(row, reason)});
-  }
-  return lines;
-}
-
 // The daemon died (or its loop did) after its RawCommand at `last_command_ns`, and the next
 // daemon's first frame came at `next_ns`: each of the four ESCs, spinning until then, went to
 // zero on its own 250 ms timeout, and none turned again before the next daemon spoke.
 void expectEscsStoppedOnTheirTimeout(const std::string& trace_path, std::int64_t last_command_ns,
                                      std::int64_t next_ns) {
-  std::map<int, std::vector<TraceLine>> after;  // node -> changes after the last command
-  std::string around;                           // the trace near the gap, for a failure's message
-  for (const TraceLine& line : readTrace(trace_path)) {
+  std::map<int, std::vector<qrecover::testing::EscTraceLine>>
+      after;           // node -> changes after the last command
+  std::string around;  // the trace near the gap, for a failure's message
+  for (const qrecover::testing::EscTraceLine& line : qrecover::testing::readEscTrace(trace_path)) {
     if (line.time_ns > last_command_ns && line.time_ns < next_ns) {
       after[line.node].push_back(line);
     }
@@ -162,9 +141,10 @@ void expectEscsStoppedOnTheirTimeout(const std::string& trace_path, std::int64_t
     ASSERT_EQ(changes.size(), 1U) << "ESC " << node << ": one change, to zero";
     EXPECT_EQ(changes[0].output, 0) << "ESC " << node;
     EXPECT_EQ(changes[0].reason, "timeout") << "ESC " << node;
-    // The emulator's own 1 kHz loop applies the 250 ms; allow it a status period of lateness.
+    // The ESC's own 250 ms timeout stopped it, never earlier: a slow VM only makes it later,
+    // so there is no upper bound here (the timeout's exact value is tested in process,
+    // EmulatedEsc.NoCommandFor250MsForcesZeroAndNeedsAZeroCommandAgain, on a manual clock).
     EXPECT_GE(changes[0].time_ns - last_command_ns, 200'000'000) << "ESC " << node;
-    EXPECT_LE(changes[0].time_ns - last_command_ns, 250'000'000 + 40'000'000) << "ESC " << node;
   }
 }
 
@@ -444,7 +424,7 @@ TEST_F(ServiceUnderSystemd, ActiveOnlyOnceTheImuAndEveryEscReportAndStopEndsWith
   EXPECT_FALSE(armedStatus(arming.back())) << "the last ArmingStatus is DISARMED";
   EXPECT_GT(arming.back().timestamp_ns, raw.back().timestamp_ns) << "DISARMED after the zeros";
   // The ESCs stopped on the daemon's word, not on their timeout.
-  for (const TraceLine& line : readTrace(trace_)) {
+  for (const qrecover::testing::EscTraceLine& line : qrecover::testing::readEscTrace(trace_)) {
     if (line.time_ns > raw.front().timestamp_ns) {
       EXPECT_NE(line.reason, "timeout") << "ESC " << line.node;
     }

@@ -17,7 +17,6 @@
 #include <map>
 #include <optional>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "can/dronecan/RawCommand.hpp"
 #include "tests/support/BusCapture.hpp"
 #include "tests/support/DaemonBinary.hpp"
+#include "tests/support/EscTrace.hpp"
 #include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tests/support/VcanLink.hpp"
@@ -381,7 +381,11 @@ TEST_F(DaemonOnVcan, AWriteToAClosedPipeDoesNotKillIt) {
   expectZerosThenDisarmed(capture.frames());
 }
 
-TEST_F(DaemonOnVcan, EscsStopWithin250msOfADeadDaemon) {
+// The daemon killed while it spins the motors: every ESC stops on its own command timeout. The VM's
+// timing is poor, so the test waits for the condition (all four stopped) instead of sleeping a
+// fixed time, and checks the cause and the order, not how long it took: the timeout's value is
+// tested in process on a manual clock (tests/emulator/EmulatedEscTest.cpp, the 250 ms test).
+TEST_F(DaemonOnVcan, EscsStopOnTheirOwnTimeoutWhenTheDaemonDies) {
   startEmulator();
   startDaemon();
   armWhenEscsFresh();
@@ -390,34 +394,37 @@ TEST_F(DaemonOnVcan, EscsStopWithin250msOfADeadDaemon) {
   std::this_thread::sleep_for(300ms);
   daemon_->signal(SIGKILL);
   daemon_->wait(5s);
-  std::this_thread::sleep_for(800ms);
+  // Per ESC node, every change of its output in the trace.
+  const auto changes_by_esc = [&] {
+    std::map<int, std::vector<qrecover::testing::EscTraceLine>> after;
+    for (const auto& line : qrecover::testing::readEscTrace(trace_)) {
+      after[line.node].push_back(line);
+    }
+    return after;
+  };
+  const auto all_stopped = [&] {
+    const auto after = changes_by_esc();
+    return after.size() == 4U && std::all_of(after.begin(), after.end(), [](const auto& esc) {
+             return esc.second.back().output == 0;
+           });
+  };
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (!all_stopped() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+  }
   capture.stop();
   const auto raw = fromDaemon(capture.frames(), kRawCommand);
   ASSERT_FALSE(raw.empty());
   const std::int64_t last_command_ns = raw.back().timestamp_ns;
   EXPECT_FALSE(allZero(raw.back())) << "the daemon was spinning the motors when it died";
 
-  // Each ESC's last output change in the trace is to zero, within 250 ms of
-  // the last frame plus one status period (40 ms at 25 Hz).
-  std::ifstream trace(trace_);
-  std::string line;
-  std::getline(trace, line);                         // header
-  std::map<int, std::pair<std::int64_t, int>> last;  // node -> (time, output)
-  while (std::getline(trace, line)) {
-    std::stringstream fields(line);
-    std::string time, node, esc_index, output;  // time_ns,node_id,esc_index,output,reason
-    std::getline(fields, time, ',');
-    std::getline(fields, node, ',');
-    std::getline(fields, esc_index, ',');
-    std::getline(fields, output, ',');
-    last[std::stoi(node)] = {std::stoll(time), std::stoi(output)};
-  }
-  ASSERT_EQ(last.size(), 4U) << "four ESC nodes expected in the trace";
-  for (const auto& [node, change] : last) {
-    EXPECT_EQ(change.second, 0) << "ESC " << node << " still commanded";
-    EXPECT_LE(change.first - last_command_ns, 250'000'000 + 40'000'000) << "ESC " << node;
-    EXPECT_GE(change.first - last_command_ns, 200'000'000)
-        << "ESC " << node << " stopped too early";
+  const auto after = changes_by_esc();
+  ASSERT_EQ(after.size(), 4U) << "four ESC nodes expected in the trace";
+  for (const auto& [node, changes] : after) {
+    const qrecover::testing::EscTraceLine& last = changes.back();
+    EXPECT_EQ(last.output, 0) << "ESC " << node << " still commanded";
+    EXPECT_EQ(last.reason, "timeout") << "ESC " << node << " stopped by something else";
+    EXPECT_GT(last.time_ns, last_command_ns) << "ESC " << node << " stopped before the kill";
   }
 }
 
