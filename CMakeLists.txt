@@ -35,6 +35,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)  # qrecover-reach --png (tools/reach/Png.hpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 

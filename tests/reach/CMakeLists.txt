@@ -43,3 +43,9 @@ foreach(threads 1 2)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/RegenerateGuardTable.cmake)
   set_tests_properties(guard_table_regenerates_${threads}_threads PROPERTIES LABELS unit)
 endforeach()
+
+# The set plots' PNG files, read back through libpng.
+qrecover_add_gtest(png_test
+  SOURCES PngTest.cpp
+  LIBS qrecover_reach_recovery PNG::PNG
+  LABELS unit)

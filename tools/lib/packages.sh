@@ -7,7 +7,7 @@ QRECOVER_BUILD_PACKAGES=(
   libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev libfuse3-dev
   cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev
   tmux python3-matplotlib
-  libbenchmark-dev
+  libbenchmark-dev libpng-dev
 )
 # The fuzz targets (tools/fuzz): libFuzzer comes with clang's compiler-rt.
 QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
@@ -19,11 +19,13 @@ QRECOVER_BENCH_PACKAGES=(rt-tests stress-ng)
 QRECOVER_PACKAGING_PACKAGES=(dpkg-dev file)
 # The arm64 cross build (tools/package --arch arm64, tools/test): the cross compiler, the arm64
 # -dev packages through multiarch (Eigen, nlohmann-json and idlc stay the host's, above) and
-# qemu-user for its tests. Needs the arm64 architecture first: ensure_architecture arm64.
+# qemu-user for its tests (libpng: the cross tree configures the whole project, qrecover-reach
+# too, though it builds only the packaged programs and the arm64 tests). Needs the arm64
+# architecture first: ensure_architecture arm64.
 QRECOVER_ARM64_PACKAGES=(
   crossbuild-essential-arm64 qemu-user-static
   libsystemd-dev:arm64 libtomlplusplus-dev:arm64 libfuse3-dev:arm64 cyclonedds-dev:arm64
-  libgtest-dev:arm64 libgmock-dev:arm64
+  libgtest-dev:arm64 libgmock-dev:arm64 libpng-dev:arm64
 )
 # The test VM (tools/vm-run) and what runs inside it.
 QRECOVER_VM_PACKAGES=(

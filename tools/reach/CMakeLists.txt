@@ -42,7 +42,8 @@ target_link_libraries(qrecover_reach PUBLIC Threads::Threads)
 add_library(qrecover_reach_recovery STATIC RecoverySets.cpp Png.cpp)
 qrecover_target_defaults(qrecover_reach_recovery)
 target_compile_options(qrecover_reach_recovery PRIVATE -O3)
-target_link_libraries(qrecover_reach_recovery PUBLIC qrecover_reach qrecover_loop_core qrecover_config)
+target_link_libraries(qrecover_reach_recovery PUBLIC qrecover_reach qrecover_loop_core qrecover_config
+  PRIVATE PNG::PNG)
 
 add_executable(qrecover-reach qrecover_reach_main.cpp)
 qrecover_target_defaults(qrecover-reach)

@@ -1,6 +1,6 @@
 #pragma once
-// A minimal PNG writer for the set plots (8-bit RGB, zlib stored blocks: no compression, no
-// dependency). Enough for qrecover-reach --png; not a general image library.
+// The set plots as PNG files (8-bit RGB), through libpng (Debian's libpng-dev) rather than an
+// encoder of our own: qrecover-reach --png.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -22,9 +22,9 @@ struct RgbImage {
   }
 };
 
-/// The PNG file's bytes.
+/// The PNG file's bytes; throws std::invalid_argument if the pixels do not fill the image.
 std::vector<std::uint8_t> encodePng(const RgbImage& image);
-/// Writes encodePng(image); throws std::runtime_error on an I/O failure.
+/// Writes the image to `path`; throws std::runtime_error on an I/O failure.
 void writePng(const std::filesystem::path& path, const RgbImage& image);
 
 }  // namespace qrecover::reach
