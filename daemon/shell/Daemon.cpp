@@ -103,11 +103,173 @@ ResumeDecision decideResume(const std::string& directory, std::int64_t max_age_n
   return decision;
 }
 
-}  // namespace
-
 struct FileCloser {
   void operator()(std::FILE* file) const { std::fclose(file); }
 };
+
+// --record FILE: the loop's records as CSV, written on the telemetry thread.
+struct CsvRecording {
+  std::unique_ptr<std::FILE, FileCloser> file;
+  std::unique_ptr<CycleCsvRecorder> recorder;
+};
+
+// Before any device is opened: the IDLING -> RECOVERY guard (a missing or corrupted table, or one
+// computed for other gains or another airframe than this config, and the daemon does not start:
+// it could not arm), then locked memory and the CPU's wake-up latency. False: refuse to start.
+bool prepareProcess(const config::Config& config, const DaemonOptions& options,
+                    const RealtimeOptions& rt_options, StartGuardLoad& guard) {
+  guard = loadStartGuard(config, options.config_path);
+  if (!guard.error.empty()) {
+    logMessage(LOG_ERR, guard.error + "; refusing to start");
+    return false;
+  }
+  const RealtimeStatus memory = lockProcessMemory(rt_options);
+  if (!memory.ok) {
+    logMessage(LOG_ERR, "cannot lock memory (" + memory.message +
+                            "); refusing to start (loop.allow_non_realtime = false)");
+    return false;
+  }
+  if (!memory.warning.empty()) {
+    logMessage(LOG_WARNING, memory.warning);
+  }
+  if (const std::string latency = holdCpuWakeupLatency(0); !latency.empty()) {
+    logMessage(LOG_WARNING, latency);
+  }
+  return true;
+}
+
+// The ESC bus, receiving only the four types the link reads; empty (logged) if it cannot open.
+std::optional<can::SocketCanTransport> openEscBus(const config::Config& config) {
+  std::string error;
+  auto transport = can::SocketCanTransport::open(config.can.interface, {}, &error);
+  if (!transport) {
+    logMessage(LOG_ERR, "cannot open the ESC bus: " + error);
+    return std::nullopt;
+  }
+  const std::array<std::uint16_t, 4> wanted{dronecan::EscStatus::kDescriptor.data_type_id,
+                                            dronecan::NodeStatus::kDescriptor.data_type_id,
+                                            dronecan::RawCommand::kDescriptor.data_type_id,
+                                            dronecan::ArmingStatus::kDescriptor.data_type_id};
+  transport->setDataTypeFilter(wanted);
+  return transport;
+}
+
+// A missing or misconfigured IMU device is fatal at start (systemd restarts the service); a
+// sensor that misbehaves later is the driver's to reset, and arming waits for it.
+std::optional<spi::SpidevBus> openImuBus(const config::Config& config) {
+  std::string error;
+  auto bus = spi::SpidevBus::open(config.imu.spi_device, config.imu.spi_mode,
+                                  static_cast<std::uint32_t>(config.imu.spi_speed_hz), &error);
+  if (!bus) {
+    logMessage(LOG_ERR, "cannot open the IMU: " + error);
+  }
+  return bus;
+}
+
+// In the air the vehicle is never at rest: no gyro bias window, the predecessor's estimate.
+void seedFromPredecessor(ImuPipeline& imu, const FlightState& state) {
+  const auto& q = state.attitude_wxyz;
+  const auto& b = state.gyro_bias_rad_s;
+  imu.seed(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(b[0], b[1], b[2]));
+}
+
+// Nothing to record without --record; empty if the file cannot be written.
+std::optional<CsvRecording> openRecording(const std::string& path) {
+  CsvRecording recording;
+  if (path.empty()) {
+    return recording;
+  }
+  recording.file.reset(std::fopen(path.c_str(), "w"));
+  if (!recording.file) {
+    logMessage(LOG_ERR, "cannot write the record file " + path);
+    return std::nullopt;
+  }
+  recording.recorder = std::make_unique<CycleCsvRecorder>(recording.file.get());
+  return recording;
+}
+
+// DDS starts on the telemetry thread and is never fatal: the loop flies without it, and it tries
+// again while Cyclone refuses (telemetry/DdsTelemetry.hpp). Null when dds.enabled is false.
+std::unique_ptr<telemetry::DdsTelemetry> makeDdsTelemetry(const config::Config& config,
+                                                          const DaemonOptions& options,
+                                                          const rt::SpscRing<Record>& records,
+                                                          const RealtimeLoop<LoopCore>& loop,
+                                                          StatusBoard& board) {
+  if (!config.dds.enabled) {
+    return nullptr;
+  }
+  telemetry::DdsPublisherOptions dds_options = telemetry::ddsPublisherOptionsFrom(config);
+  dds_options.config_path = options.config_path;
+  dds_options.config_hash = telemetry::configFileHash(options.config_path);
+  dds_options.ring_dropped = [&records] { return records.overflowCount(); };
+  // Written by the loop thread before its first record; read after one arrived.
+  dds_options.first_deadline_ns = [&loop] { return loop.counters().first_deadline_ns; };
+  board.setTelemetry(TelemetryStatus::kStarting);
+  return std::make_unique<telemetry::DdsTelemetry>(
+      dds_options, [&board](bool up, std::uint32_t failures, const std::string& why) {
+        board.setTelemetry(up ? TelemetryStatus::kUp : TelemetryStatus::kDown);
+        if (!up) {
+          logMessage(LOG_WARNING, "cannot start DDS telemetry (" + why +
+                                      "): flying without it, trying again every few seconds");
+        } else if (failures > 0) {
+          logMessage(LOG_NOTICE,
+                     "DDS telemetry up after " + std::to_string(failures) + " failed starts");
+        }
+      });
+}
+
+// The loop's thread: SCHED_FIFO or, unless allowed, no loop at all (status 1, and the main
+// thread's sigwait is woken to stop the daemon).
+std::thread startLoopThread(const RealtimeOptions& rt_options, RealtimeLoop<LoopCore>& loop,
+                            LoopCore& core, std::atomic<bool>& stop,
+                            std::atomic<int>& loop_status) {
+  return std::thread([&rt_options, &loop, &core, &stop, &loop_status] {
+    const RealtimeStatus rt = makeThreadRealtime(rt_options);
+    if (!rt.message.empty()) {
+      logMessage(rt.ok ? LOG_WARNING : LOG_ERR, rt.message);
+    }
+    if (!rt.ok) {
+      logMessage(LOG_ERR,
+                 "no SCHED_FIFO; refusing to run the loop (loop.allow_non_realtime = false)");
+      loop_status.store(1);
+      core.shutdown();
+      kill(getpid(), SIGTERM);  // wake the main thread's sigwait
+      return;
+    }
+    loop.run(stop);
+  });
+}
+
+// The watchdog's view of the loop: its progress counters and the latest cycle record.
+void watchLoop(ServiceSupervisor& supervisor, const RealtimeLoop<LoopCore>& loop,
+               const StatusBoard& board) {
+  supervisor.watch({.progress =
+                        [&loop] {
+                          return LoopProgress{.cycles = loop.cycles(),
+                                              .late_wakeups = loop.lateWakeups(),
+                                              .missed_periods = loop.missedPeriods()};
+                        },
+                    .latest = [&board]() -> std::optional<CycleRecord> {
+                      const auto latest = board.latest();
+                      return latest ? std::optional<CycleRecord>(latest->cycle) : std::nullopt;
+                    }});
+}
+
+// The journal's last line: the loop's accounting over the whole run.
+std::string stopSummary(const RealtimeLoop<LoopCore>& loop, const rt::SpscRing<Record>& records,
+                        const LoopCore& core) {
+  const auto& c = loop.counters();
+  return "stopped after " + std::to_string(c.cycles) + " cycles: late wake-ups " +
+         std::to_string(c.late_wakeups) + ", missed periods " + std::to_string(c.missed_periods) +
+         " (" + std::to_string(c.missed_before_last_wake) +
+         " before the last cycle), records dropped " + std::to_string(records.overflowCount()) +
+         ", first deadline " + std::to_string(c.first_deadline_ns) + " ns, lateness last " +
+         std::to_string(c.last_lateness_ns) + " ns, send offset last " +
+         std::to_string(core.lastSendOffsetNs()) + " ns, max " + std::to_string(c.max_lateness_ns) +
+         " ns, silent while listening " + std::to_string(core.silentCycles()) + " cycles";
+}
+
+}  // namespace
 
 int runDaemon(const config::Config& config, const DaemonOptions& options) {
   const TestFaults& faults = options.faults;
@@ -123,66 +285,28 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
       {.flight_state_path = runtime_directory.empty() ? "" : runtime_directory + "/flight-state",
        .hover_thrust_n = core_config.hover_thrust_n});
   const RealtimeOptions rt_options = realtimeOptionsFrom(config);
-  // The IDLING -> RECOVERY guard: a missing or corrupted table, or one computed for other gains
-  // or another airframe than this config, and the daemon does not start (it could not arm).
-  // Checked first, before any device is opened.
-  const StartGuardLoad guard = loadStartGuard(config, options.config_path);
-  if (!guard.error.empty()) {
-    logMessage(LOG_ERR, guard.error + "; refusing to start");
+  StartGuardLoad guard;
+  if (!prepareProcess(config, options, rt_options, guard)) {
     return 1;
   }
   core_config.guard = guard.table.get();
-  const RealtimeStatus memory = lockProcessMemory(rt_options);
-  if (!memory.ok) {
-    logMessage(LOG_ERR, "cannot lock memory (" + memory.message +
-                            "); refusing to start (loop.allow_non_realtime = false)");
-    return 1;
-  }
-  if (!memory.warning.empty()) {
-    logMessage(LOG_WARNING, memory.warning);
-  }
-  if (const std::string latency = holdCpuWakeupLatency(0); !latency.empty()) {
-    logMessage(LOG_WARNING, latency);
-  }
 
-  std::string error;
-  auto transport = can::SocketCanTransport::open(config.can.interface, {}, &error);
+  auto transport = openEscBus(config);
   if (!transport) {
-    logMessage(LOG_ERR, "cannot open the ESC bus: " + error);
     return 1;
   }
-  const std::array<std::uint16_t, 4> wanted{dronecan::EscStatus::kDescriptor.data_type_id,
-                                            dronecan::NodeStatus::kDescriptor.data_type_id,
-                                            dronecan::RawCommand::kDescriptor.data_type_id,
-                                            dronecan::ArmingStatus::kDescriptor.data_type_id};
-  transport->setDataTypeFilter(wanted);
   can::EscLink esc(*transport, can::escLinkConfigFrom(config));
-
-  // A missing or misconfigured IMU device is fatal at start (systemd restarts the service); a
-  // sensor that misbehaves later is the driver's to reset, and arming waits for it.
-  auto imu_bus = spi::SpidevBus::open(config.imu.spi_device, config.imu.spi_mode,
-                                      static_cast<std::uint32_t>(config.imu.spi_speed_hz), &error);
+  auto imu_bus = openImuBus(config);
   if (!imu_bus) {
-    logMessage(LOG_ERR, "cannot open the IMU: " + error);
     return 1;
   }
   ImuPipeline imu(*imu_bus, imuPipelineConfigFrom(config));
   if (resume) {
-    // In the air the vehicle is never at rest: no gyro bias window, the predecessor's estimate.
-    const auto& q = resume->attitude_wxyz;
-    const auto& b = resume->gyro_bias_rad_s;
-    imu.seed(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(b[0], b[1], b[2]));
+    seedFromPredecessor(imu, *resume);
   }
-
-  std::unique_ptr<std::FILE, FileCloser> record_file;
-  std::unique_ptr<CycleCsvRecorder> recorder;
-  if (!options.record_path.empty()) {
-    record_file.reset(std::fopen(options.record_path.c_str(), "w"));
-    if (!record_file) {
-      logMessage(LOG_ERR, "cannot write the record file " + options.record_path);
-      return 1;
-    }
-    recorder = std::make_unique<CycleCsvRecorder>(record_file.get());
+  auto recording = openRecording(options.record_path);
+  if (!recording) {
+    return 1;
   }
 
   rt::SpscRing<Command> commands(kCommandRingCapacity);
@@ -193,7 +317,6 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   if (resume) {
     (void)commands.tryPush(Command{.kind = decision.command});
   }
-
   const std::int64_t period_ns = 1'000'000'000LL / config.loop.rate_hz;
   RealtimeLoop<LoopCore> loop(core, period_ns, faults);
 
@@ -201,31 +324,12 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   StatusBoardFeed board_feed(board);
   JournalLogger journal;
   std::vector<RecordConsumer*> consumers{&journal, &board_feed};
-  if (recorder) {
-    consumers.push_back(recorder.get());
+  if (recording->recorder) {
+    consumers.push_back(recording->recorder.get());
   }
-  // DDS starts on the telemetry thread and is never fatal: the loop flies without it, and it
-  // tries again while Cyclone refuses (telemetry/DdsTelemetry.hpp).
-  std::unique_ptr<telemetry::DdsTelemetry> dds;
-  if (config.dds.enabled) {
-    telemetry::DdsPublisherOptions dds_options = telemetry::ddsPublisherOptionsFrom(config);
-    dds_options.config_path = options.config_path;
-    dds_options.config_hash = telemetry::configFileHash(options.config_path);
-    dds_options.ring_dropped = [&records] { return records.overflowCount(); };
-    // Written by the loop thread before its first record; read after one arrived.
-    dds_options.first_deadline_ns = [&loop] { return loop.counters().first_deadline_ns; };
-    board.setTelemetry(TelemetryStatus::kStarting);
-    dds = std::make_unique<telemetry::DdsTelemetry>(
-        dds_options, [&board](bool up, std::uint32_t failures, const std::string& why) {
-          board.setTelemetry(up ? TelemetryStatus::kUp : TelemetryStatus::kDown);
-          if (!up) {
-            logMessage(LOG_WARNING, "cannot start DDS telemetry (" + why +
-                                        "): flying without it, trying again every few seconds");
-          } else if (failures > 0) {
-            logMessage(LOG_NOTICE,
-                       "DDS telemetry up after " + std::to_string(failures) + " failed starts");
-          }
-        });
+  const std::unique_ptr<telemetry::DdsTelemetry> dds =
+      makeDdsTelemetry(config, options, records, loop, board);
+  if (dds) {
     consumers.push_back(dds.get());
   }
   TelemetryThread telemetry(records, std::move(consumers), config.loop.telemetry_cpu);
@@ -239,31 +343,8 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
 
   std::atomic<bool> stop{false};
   std::atomic<int> loop_status{0};
-  std::thread loop_thread([&] {
-    const RealtimeStatus rt = makeThreadRealtime(rt_options);
-    if (!rt.message.empty()) {
-      logMessage(rt.ok ? LOG_WARNING : LOG_ERR, rt.message);
-    }
-    if (!rt.ok) {
-      logMessage(LOG_ERR,
-                 "no SCHED_FIFO; refusing to run the loop (loop.allow_non_realtime = false)");
-      loop_status.store(1);
-      core.shutdown();
-      kill(getpid(), SIGTERM);  // wake the main thread's sigwait
-      return;
-    }
-    loop.run(stop);
-  });
-  supervisor.watch({.progress =
-                        [&loop] {
-                          return LoopProgress{.cycles = loop.cycles(),
-                                              .late_wakeups = loop.lateWakeups(),
-                                              .missed_periods = loop.missedPeriods()};
-                        },
-                    .latest = [&board]() -> std::optional<CycleRecord> {
-                      const auto latest = board.latest();
-                      return latest ? std::optional<CycleRecord>(latest->cycle) : std::nullopt;
-                    }});
+  std::thread loop_thread = startLoopThread(rt_options, loop, core, stop, loop_status);
+  watchLoop(supervisor, loop, board);
   logMessage(LOG_INFO, "running on " + config.can.interface + " at " +
                            std::to_string(config.loop.rate_hz) + " Hz, IMU " +
                            config.imu.spi_device + ", command socket " +
@@ -282,18 +363,7 @@ int runDaemon(const config::Config& config, const DaemonOptions& options) {
   if (dds) {
     dds->finish();
   }
-  logMessage(LOG_INFO,
-             "stopped after " + std::to_string(loop.counters().cycles) + " cycles: late wake-ups " +
-                 std::to_string(loop.counters().late_wakeups) + ", missed periods " +
-                 std::to_string(loop.counters().missed_periods) + " (" +
-                 std::to_string(loop.counters().missed_before_last_wake) +
-                 " before the last cycle), records dropped " +
-                 std::to_string(records.overflowCount()) + ", first deadline " +
-                 std::to_string(loop.counters().first_deadline_ns) + " ns, lateness last " +
-                 std::to_string(loop.counters().last_lateness_ns) + " ns, send offset last " +
-                 std::to_string(core.lastSendOffsetNs()) + " ns, max " +
-                 std::to_string(loop.counters().max_lateness_ns) + " ns, silent while listening " +
-                 std::to_string(core.silentCycles()) + " cycles");
+  logMessage(LOG_INFO, stopSummary(loop, records, core));
   return loop_status.load();
 }
 

@@ -157,16 +157,18 @@ class DaemonOnVcan : public ::testing::Test {
   }
 
   // Arming needs the IMU ready (gyro bias measured) and every ESC fresh (their first esc.Status
-  // arrived).
+  // arrived). A deadline, not a count of tries: on a loaded host the emulated VM takes far longer,
+  // and an arm whose reply came too late for qrecoverctl may have gone through ("already armed").
   void armWhenEscsFresh() {
     qrecover::testing::RunResult r;
-    for (int attempt = 0; attempt < 50; ++attempt) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    do {
       r = ctl("arm");
-      if (r.status == 0) {
+      if (r.status == 0 || r.output.find("already armed") != std::string::npos) {
         return;
       }
       std::this_thread::sleep_for(200ms);
-    }
+    } while (std::chrono::steady_clock::now() < deadline);
     FAIL() << "arm never accepted: " << r.output;
   }
 
