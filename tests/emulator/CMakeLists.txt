@@ -42,6 +42,6 @@ add_test(NAME qrecover_emu_rejects_a_bad_scenario
 set_tests_properties(qrecover_emu_rejects_a_bad_scenario PROPERTIES LABELS unit)
 
 qrecover_add_gtest(vehicle_emulator_test
-  SOURCES VehicleEmulatorTest.cpp
-  LIBS qrecover_vehicle_emulator
+  SOURCES VehicleEmulatorTest.cpp FaultInjectorTest.cpp
+  LIBS qrecover_vehicle_emulator qrecover_can_memory
   LABELS unit)

@@ -35,6 +35,10 @@ TEST(Scenario, EveryShippedScenarioLoads) {
                            "tilt_sweep.toml",
                            "wall_0p5.toml",
                            "wall_2p0.toml",
+                           "wall_2p0_weak_motor.toml",
+                           "wall_2p0_below_cg.toml",
+                           "wall_2p0_prop_chipped.toml",
+                           "release_inverted.toml",
                            "faults/esc_silent.toml",
                            "faults/esc_errors.toml",
                            "faults/esc_reboot.toml",
@@ -85,10 +89,47 @@ TEST(Scenario, FaultEventsAreReadInTimeOrderAndBadOnesNamed) {
             "\"imu_frozen\", \"imu_unfrozen\", \"imu_bad_headers\", \"imu_transfer_errors\", "
             "\"imu_overflow\", \"imu_clipping\", \"imu_invalid_samples\", \"can_error_frames\", "
             "\"can_link_down\", \"can_link_up\", \"can_flood\", \"setpoint_stop\", "
-            "\"loop_stall\"");
+            "\"loop_stall\", \"motor_thrust\"");
   EXPECT_NE(errorOf("[[faults.event]]\nkind = \"esc_silent\"\nmotor = 5\n").find("motor = 5"),
             std::string::npos);
   EXPECT_NE(errorOf("[faults]\nevent = 3\n").find("array of tables"), std::string::npos);
+}
+
+TEST(Scenario, TheImperfectVehicleKeysAreReadAndRangeChecked) {
+  const Scenario s = parseScenario(
+      "[physics]\nmotor_thrust_scale = [1.0, 0.8, 1.0, 1.1]\ncg_offset_m = [0.01, -0.02, 0.005]\n"
+      "ring_z_m = 0.04\n"
+      "[[faults.event]]\nat_s = 0.25\nkind = \"motor_thrust\"\nmotor = 3\nscale = 0.6\n",
+      "imperfect.toml");
+  EXPECT_EQ(s.physics.motor_thrust_scale[1], 0.8);
+  EXPECT_EQ(s.physics.motor_thrust_scale[3], 1.1);
+  EXPECT_EQ(s.physics.cg_offset_body_m, Eigen::Vector3d(0.01, -0.02, 0.005));
+  ASSERT_TRUE(s.physics.contact.ring_z_m.has_value());
+  EXPECT_EQ(*s.physics.contact.ring_z_m, 0.04);
+  ASSERT_EQ(s.faults.size(), 1U);
+  EXPECT_EQ(s.faults[0].kind, FaultKind::kMotorThrust);
+  EXPECT_EQ(s.faults[0].motor, 3);
+  EXPECT_EQ(s.faults[0].scale, 0.6);
+  EXPECT_EQ(s.faults[0].at_s, 0.25);
+  // Unset: the rings in the rotor plane, nominal motors, the CG at the frame's centre.
+  const Scenario plain = parseScenario("[run]\nduration_s = 1\n", "plain.toml");
+  EXPECT_FALSE(plain.physics.contact.ring_z_m.has_value());
+  EXPECT_EQ(plain.physics.motor_thrust_scale[0], 1.0);
+  EXPECT_EQ(plain.physics.cg_offset_body_m, Eigen::Vector3d::Zero());
+
+  EXPECT_EQ(errorOf("[physics]\nmotor_thrust_scale = [1.0, 0.2, 1.0, 1.0]\n"),
+            "bad.toml:2:28: physics.motor_thrust_scale[1] = 0.2 is out of range: allowed 0.3..1.2");
+  EXPECT_EQ(errorOf("[physics]\nmotor_thrust_scale = [1.0, 0.9]\n"),
+            "bad.toml:2:22: physics.motor_thrust_scale must be an array of 4 numbers");
+  EXPECT_EQ(errorOf("[physics]\ncg_offset_m = [0.0, 0.0, 0.08]\n"),
+            "bad.toml:2:26: physics.cg_offset_m[2] = 0.08 is out of range: allowed -0.05..0.05");
+  EXPECT_EQ(errorOf("[physics]\nring_z_m = 0.3\n"),
+            "bad.toml:2:12: physics.ring_z_m = 0.3 is out of range: allowed -0.2..0.2");
+  EXPECT_EQ(errorOf("[[faults.event]]\nkind = \"motor_thrust\"\nscale = 1.5\n"),
+            "bad.toml:3:9: faults.event.scale = 1.5 is out of range: allowed 0..1.2");
+  // A motor number is a whole number: 2.5 is not motor 2.
+  EXPECT_EQ(errorOf("[[faults.event]]\nkind = \"motor_thrust\"\nmotor = 2.5\n"),
+            "bad.toml:3:9: faults.event.motor must be an integer: allowed 1..4");
 }
 
 TEST(Scenario, MissingKeysTakeTheDefaults) {

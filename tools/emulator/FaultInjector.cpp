@@ -14,11 +14,11 @@ FaultInjector::FaultInjector(std::vector<plant::FaultEvent> events, std::int64_t
     : events_(std::move(events)), release_ns_(release_ns) {}
 
 std::size_t FaultInjector::apply(std::int64_t now_ns, EscBank& escs, Icm42688Model& imu,
-                                 FaultHooks* hooks) noexcept {
+                                 plant::Quadrotor& vehicle, FaultHooks* hooks) noexcept {
   const std::size_t before = next_;
   while (next_ < events_.size() &&
          release_ns_ + std::llround(events_[next_].at_s * 1e9) <= now_ns) {
-    if (!inject(events_[next_], now_ns, escs, imu, hooks)) {
+    if (!inject(events_[next_], now_ns, escs, imu, vehicle, hooks)) {
       ++skipped_;
     }
     ++next_;
@@ -27,7 +27,8 @@ std::size_t FaultInjector::apply(std::int64_t now_ns, EscBank& escs, Icm42688Mod
 }
 
 bool FaultInjector::inject(const plant::FaultEvent& event, std::int64_t now_ns, EscBank& escs,
-                           Icm42688Model& imu, FaultHooks* hooks) noexcept {
+                           Icm42688Model& imu, plant::Quadrotor& vehicle,
+                           FaultHooks* hooks) noexcept {
   EmulatedEsc& esc = escs.esc(static_cast<std::size_t>(event.motor - 1));
   const std::int64_t duration_ns = std::int64_t{event.count} * kNsPerMs;
   switch (event.kind) {
@@ -79,6 +80,9 @@ bool FaultInjector::inject(const plant::FaultEvent& event, std::int64_t now_ns, 
       return hooks != nullptr && hooks->stopSetpoints();
     case plant::FaultKind::kLoopStall:
       return hooks != nullptr && hooks->stallLoop(duration_ns);
+    case plant::FaultKind::kMotorThrust:
+      vehicle.setMotorThrustScale(event.motor - 1, event.scale);
+      return true;
   }
   return false;
 }

@@ -1,17 +1,19 @@
 #pragma once
 // Plays a scenario's [[faults.event]] script on the emulated parts: the ESCs (silent, errors,
-// reboot), the ICM-42688-P register model (WHO_AM_I, frozen data, bad FIFO headers, failed
-// transfers, overflow, clipping, invalid samples), and through FaultHooks the CAN bus (error
-// frames, the interface down and up, a flood) and the daemon's own side (the operator's setpoint
-// stream, the loop's schedule), each at its time after the release. The same injector runs in
-// qrecover-emu (real time, over vcan and spidev) and in the in-process simulation (tools/sim), so
-// a fault scenario means the same thing on the bench and in the deterministic tests.
+// reboot), the plant's motors (a thrust loss: a propeller chipped in a hit), the ICM-42688-P
+// register model (WHO_AM_I, frozen data, bad FIFO headers, failed transfers, overflow, clipping,
+// invalid samples), and through FaultHooks the CAN bus (error frames, the interface down and up, a
+// flood) and the daemon's own side (the operator's setpoint stream, the loop's schedule), each at
+// its time after the release. The same injector runs in qrecover-emu (real time, over vcan and
+// spidev) and in the in-process simulation (tools/sim), so a fault scenario means the same thing on
+// the bench and in the deterministic tests.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/imu/Icm42688Model.hpp"
+#include "tools/plant/Quadrotor.hpp"
 #include "tools/plant/Scenario.hpp"
 
 namespace qrecover::emu {
@@ -41,7 +43,7 @@ class FaultInjector {
   /// register model must not be in a transfer meanwhile (qrecover-emu holds its lock). Events
   /// that need `hooks` when there are none, or that the hooks refuse, are skipped (counted).
   std::size_t apply(std::int64_t now_ns, EscBank& escs, Icm42688Model& imu,
-                    FaultHooks* hooks = nullptr) noexcept;
+                    plant::Quadrotor& vehicle, FaultHooks* hooks = nullptr) noexcept;
 
   /// Moves the release the script's times count from (none applied since is moved back).
   void setRelease(std::int64_t release_ns) noexcept { release_ns_ = release_ns; }
@@ -54,7 +56,7 @@ class FaultInjector {
  private:
   /// False when the event needed hooks that are missing or refused it.
   static bool inject(const plant::FaultEvent& event, std::int64_t now_ns, EscBank& escs,
-                     Icm42688Model& imu, FaultHooks* hooks) noexcept;
+                     Icm42688Model& imu, plant::Quadrotor& vehicle, FaultHooks* hooks) noexcept;
 
   std::vector<plant::FaultEvent> events_;
   std::int64_t release_ns_;

@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
       const std::lock_guard lock(vehicle_mutex);
       vehicle.advanceTo(now_ns);
       const std::size_t skipped_before = faults.skipped();
-      if (faults.apply(now_ns, bank, vehicle.imuRegisters(), &can_faults) > 0) {
+      if (faults.apply(now_ns, bank, vehicle.imuRegisters(), plant.quadrotor(), &can_faults) > 0) {
         std::printf(
             "qrecover-emu: fault %zu of %zu %s\n", faults.applied(), faults.total(),
             faults.skipped() > skipped_before ? "not played here (the daemon's side)" : "injected");

@@ -20,6 +20,8 @@
 //  - e = 0.5: nylon guards bounce, but the ring's flexing and the frame's vibration dissipate
 //    much of the energy (the paper's vehicle "can be bounced away").
 //  - mu = 0.3: nylon on painted wall or wood, dry.
+#include <optional>
+
 namespace qrecover::plant {
 
 struct ContactParams {
@@ -30,6 +32,10 @@ struct ContactParams {
   double slip_speed_m_s = 0.01;  ///< below this tangential speed friction is linear [m/s], > 0
   double min_impact_speed_m_s = 0.01;  ///< floor of v_i when lambda is set [m/s], > 0
   double ring_radius_m = 0.0755;       ///< bumper ring: 5-inch prop radius 0.0635 m + 12 mm [m]
+  /// Height of the bumper rings in FRD z from the frame's reference point [m] (negative = above):
+  /// where a wall meets the vehicle. Unset: in the rotor plane (MotorParams::rotor_plane_z_m), as
+  /// on the paper's vehicle; set for a guard hung below or above the propellers.
+  std::optional<double> ring_z_m;
 };
 
 /// u = lambda v_i / k from the exact relation, by bisection on (0, 1/e); 0 for e >= 1.

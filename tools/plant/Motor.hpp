@@ -18,6 +18,7 @@
 // daemon (0.06 of full scale, about 1800 rpm) is far above the stop speed, so it never stops a
 // motor. Gyroscopic and spin-up reaction torques of the rotors are not modelled.
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 
 namespace qrecover::plant {
@@ -74,8 +75,15 @@ class Motor {
   [[nodiscard]] bool stopped() const { return stopped_; }
   [[nodiscard]] double thrustN() const { return thrustAt(speed_rad_s_); }
   [[nodiscard]] double thrustAt(double speed_rad_s) const {
-    return params_.thrustCoefficient() * speed_rad_s * speed_rad_s;
+    return thrust_scale_ * params_.thrustCoefficient() * speed_rad_s * speed_rad_s;
   }
+
+  /// A weak motor or a chipped propeller: the thrust at a given speed, and with it the rotor's
+  /// yaw torque (c_q T), is this fraction of the nominal kT w^2 (>= 0). The speed, and so the
+  /// ESC's reported rpm and the battery load, are those of a healthy rotor: what the daemon sees
+  /// of a damaged prop is only the vehicle's motion.
+  void setThrustScale(double scale) { thrust_scale_ = std::max(scale, 0.0); }
+  [[nodiscard]] double thrustScale() const { return thrust_scale_; }
 
  private:
   MotorParams params_;
@@ -84,6 +92,7 @@ class Motor {
   double phase_rad_ = 0.0;
   bool stopped_ = true;
   double restart_elapsed_s_ = 0.0;  // time a start-up has been pending [s]
+  double thrust_scale_ = 1.0;
 };
 
 /// The command that makes the four motors' total thrust m g at this battery voltage, in [0, 1]

@@ -10,8 +10,18 @@ Quadrotor::Quadrotor(const QuadrotorParams& params, Scene scene)
       inertia_inverse_(params.mass.inertia_kg_m2.inverse()),
       motors_{Motor(params.motor), Motor(params.motor), Motor(params.motor), Motor(params.motor)},
       battery_(params.battery),
-      contact_model_(params.contact, vehicleContactFeatures(params.motor, params.contact),
-                     std::move(scene)) {}
+      contact_model_(params.contact,
+                     vehicleContactFeatures(params.motor, params.contact, params.cg_offset_body_m),
+                     std::move(scene)) {
+  for (std::size_t i = 0; i < 4; ++i) {
+    motors_[i].setThrustScale(params.motor_thrust_scale[i]);
+    motor_arms_[i] = motorPositionBody(params.motor, static_cast<int>(i)) - params.cg_offset_body_m;
+  }
+}
+
+void Quadrotor::setMotorThrustScale(int index, double scale) {
+  motors_.at(static_cast<std::size_t>(index)).setThrustScale(scale);
+}
 
 void Quadrotor::setMotorCommands(const std::array<double, 4>& command_0_1) {
   for (std::size_t i = 0; i < 4; ++i) {
@@ -50,7 +60,7 @@ RigidBodyDerivative Quadrotor::derivative(const RigidBodyState& state,
           motors_[static_cast<std::size_t>(i)].thrustAt(speed_rad_s[static_cast<std::size_t>(i)]);
       const Eigen::Vector3d f(0.0, 0.0, -thrust);  // along body -z at the motor
       force_body += f;
-      total.torque_body_n_m += motorPositionBody(params_.motor, i).cross(f);
+      total.torque_body_n_m += motor_arms_[static_cast<std::size_t>(i)].cross(f);
       total.torque_body_n_m.z() +=
           motorSpinSign(i) * params_.motor.yaw_moment_coefficient_m * thrust;
     }

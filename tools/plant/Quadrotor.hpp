@@ -23,6 +23,13 @@ struct QuadrotorParams {
   BatteryParams battery;
   ContactParams contact;
   DragParams drag;
+  /// Each motor's thrust as a fraction of the nominal (Motor::setThrustScale), motors 1..4: a weak
+  /// motor or a chipped propeller. The daemon's config still says nominal.
+  std::array<double, 4> motor_thrust_scale{1.0, 1.0, 1.0, 1.0};
+  /// Where the CG sits from the frame's reference point (the centre the motors and bumpers are
+  /// placed around), body FRD [m]: a battery or payload mounted off-centre. The motors' thrust
+  /// and the contacts act at their places seen from this CG; the mass and inertia are unchanged.
+  Eigen::Vector3d cg_offset_body_m = Eigen::Vector3d::Zero();
   double gravity_m_s2 = 9.80665;   ///< [m/s^2], world +z
   bool gravity_enabled = true;     ///< false: no gravity (tests)
   bool motors_enabled = true;      ///< false: the motors spin but exert no force or torque (tests)
@@ -50,6 +57,9 @@ class Quadrotor {
 
   /// Commands in [0, 1] for motors 1..4 (index 0..3), held until the next call.
   void setMotorCommands(const std::array<double, 4>& command_0_1);
+  /// Motor `index` (0..3) produces `scale` of its nominal thrust from now on (a prop chipped in a
+  /// hit; the [[faults.event]] kind "motor_thrust").
+  void setMotorThrustScale(int index, double scale);
   /// Sets the motor speeds directly, running (initial conditions, e.g. already at hover).
   void setMotorSpeedsRadS(const std::array<double, 4>& speed_rad_s);
 
@@ -96,6 +106,7 @@ class Quadrotor {
   QuadrotorParams params_;
   Eigen::Matrix3d inertia_inverse_;
   std::array<Motor, 4> motors_;
+  std::array<Eigen::Vector3d, 4> motor_arms_;  // each motor's position from the CG, body [m]
   Battery battery_;
   ContactModel contact_model_;
   RigidBodyState state_;

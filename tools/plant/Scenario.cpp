@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <initializer_list>
 #include <optional>
@@ -135,30 +136,38 @@ class TableReader {
   }
 
   Eigen::Vector3d vector3(const char* key, const Eigen::Vector3d& fallback, double lo, double hi) {
+    std::array<double, 3> v{fallback.x(), fallback.y(), fallback.z()};
+    v = numbers(key, v, lo, hi);
+    return {v[0], v[1], v[2]};
+  }
+
+  // An array of exactly N numbers, each in [lo, hi]; any error leaves the whole fallback.
+  template <std::size_t N>
+  std::array<double, N> numbers(const char* key, const std::array<double, N>& fallback, double lo,
+                                double hi) {
     const toml::node* node = find(key);
     if (node == nullptr) {
       return fallback;
     }
+    const std::string shape = full(key) + " must be an array of " + std::to_string(N) + " numbers";
     const auto* array = node->as_array();
-    if (array == nullptr || array->size() != 3) {
-      errors_.add(node->source(), full(key) + " must be an array of 3 numbers");
+    if (array == nullptr || array->size() != N) {
+      errors_.add(node->source(), shape);
       return fallback;
     }
-    Eigen::Vector3d v;
-    for (std::size_t i = 0; i < 3; ++i) {
-      double value = 0.0;
+    std::array<double, N> v{};
+    for (std::size_t i = 0; i < N; ++i) {
       const toml::node* item = array->get(i);
-      if (item == nullptr || !asNumber(*item, value)) {
-        errors_.add(node->source(), full(key) + " must be an array of 3 numbers");
+      if (item == nullptr || !asNumber(*item, v[i])) {
+        errors_.add(node->source(), shape);
         return fallback;
       }
-      if (!(value >= lo && value <= hi)) {
-        errors_.add(item->source(),
-                    full(key) + "[" + std::to_string(i) + "] = " + formatNumber(value) +
-                        " is out of range: allowed " + formatNumber(lo) + ".." + formatNumber(hi));
+      if (!(v[i] >= lo && v[i] <= hi)) {
+        errors_.add(item->source(), full(key) + "[" + std::to_string(i) +
+                                        "] = " + formatNumber(v[i]) + " is out of range: allowed " +
+                                        formatNumber(lo) + ".." + formatNumber(hi));
         return fallback;
       }
-      v[static_cast<Eigen::Index>(i)] = value;
     }
     return v;
   }
@@ -246,7 +255,7 @@ void readFaults(const toml::table* table, Errors& errors, Scenario& s) {
           "imu_who_am_i",        "imu_frozen",    "imu_unfrozen", "imu_bad_headers",
           "imu_transfer_errors", "imu_overflow",  "imu_clipping", "imu_invalid_samples",
           "can_error_frames",    "can_link_down", "can_link_up",  "can_flood",
-          "setpoint_stop",       "loop_stall"};
+          "setpoint_stop",       "loop_stall",    "motor_thrust"};
       for (const toml::node& item : *array) {
         TableReader e(item.as_table(), "faults.event", errors);
         FaultEvent event;
@@ -257,9 +266,10 @@ void readFaults(const toml::table* table, Errors& errors, Scenario& s) {
             event.kind = static_cast<FaultKind>(i);
           }
         }
-        event.motor = static_cast<int>(e.number("motor", 1.0, 1.0, 4.0));
-        event.count = static_cast<int>(e.number("count", 1.0, 1.0, 100000.0));
-        event.value = static_cast<int>(e.number("value", 0.0, 0.0, 255.0));
+        event.motor = static_cast<int>(e.integer("motor", 1, 1, 4));
+        event.count = static_cast<int>(e.integer("count", 1, 1, 100000));
+        event.value = static_cast<int>(e.integer("value", 0, 0, 255));
+        event.scale = e.number("scale", event.scale, 0.0, kMaxMotorThrustScale);
         e.finish();
         s.faults.push_back(event);
       }
@@ -329,6 +339,12 @@ void readPhysics(TableReader r, QuadrotorParams& p) {
   c.friction = r.number("mu", c.friction, 0.0, 2.0);
   c.slip_speed_m_s = r.number("slip_speed_m_s", c.slip_speed_m_s, 1e-4, 1.0);
   c.ring_radius_m = r.number("ring_radius_m", c.ring_radius_m, 0.0, 0.5);
+  if (r.node("ring_z_m") != nullptr) {
+    c.ring_z_m = r.number("ring_z_m", 0.0, -0.2, 0.2);
+  }
+  p.motor_thrust_scale = r.numbers("motor_thrust_scale", p.motor_thrust_scale, kMinMotorThrustScale,
+                                   kMaxMotorThrustScale);
+  p.cg_offset_body_m = r.vector3("cg_offset_m", p.cg_offset_body_m, -0.05, 0.05);
   MotorParams& m = p.motor;
   m.arm_length_m = r.number("arm_length_m", m.arm_length_m, 0.01, 1.0);
   m.rotor_plane_z_m = r.number("rotor_plane_z_m", m.rotor_plane_z_m, -0.2, 0.2);

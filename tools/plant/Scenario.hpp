@@ -42,17 +42,24 @@ enum class FaultKind : std::uint8_t {
   kCanFlood,           ///< high-priority frames saturate the bus for `count` ms
   kSetpointStop,       ///< the operator's setpoint stream stops (in-process only)
   kLoopStall,          ///< the daemon's loop stalls for `count` ms (in-process only)
+  kMotorThrust,        ///< motor's thrust is `scale` of nominal from now on (a chipped prop)
 };
+
+/// A motor's thrust scale: [physics] motor_thrust_scale from a badly weak motor (0.3) to one 20 %
+/// stronger than the config says; the "motor_thrust" fault's scale may also be 0 (the prop lost).
+inline constexpr double kMinMotorThrustScale = 0.3;
+inline constexpr double kMaxMotorThrustScale = 1.2;
 
 struct FaultEvent {
   /// After the release [s]; negative: during the hold, that long before the release (the
   /// injector applies anything earlier than the start at the start).
   double at_s = 0.0;
   FaultKind kind = FaultKind::kEscSilent;
-  int motor = 1;  ///< ESC faults: 1..4
-  int count = 1;  ///< kEscErrors, kImu{BadHeaders,TransferErrors,Clipping,InvalidSamples},
-                  ///< kCanErrorFrames; kCanFlood, kLoopStall: milliseconds
-  int value = 0;  ///< kImuWhoAmI
+  int motor = 1;       ///< ESC faults: 1..4
+  int count = 1;       ///< kEscErrors, kImu{BadHeaders,TransferErrors,Clipping,InvalidSamples},
+                       ///< kCanErrorFrames; kCanFlood, kLoopStall: milliseconds
+  int value = 0;       ///< kImuWhoAmI
+  double scale = 1.0;  ///< kMotorThrust: the motor's new thrust / nominal, [0, 1.2]
 };
 
 struct Scenario {

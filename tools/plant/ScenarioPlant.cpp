@@ -21,7 +21,8 @@ namespace {
 double clearance(const Scenario& s, const RigidBodyState& state, const Plane& plane) {
   const Eigen::Matrix3d r = state.q_world_from_body.toRotationMatrix();
   double nearest = std::numeric_limits<double>::infinity();
-  for (const ContactFeature& f : vehicleContactFeatures(s.physics.motor, s.physics.contact)) {
+  for (const ContactFeature& f :
+       vehicleContactFeatures(s.physics.motor, s.physics.contact, s.physics.cg_offset_body_m)) {
     const Eigen::Vector3d c = state.position_m + r * f.center_body_m;
     const Eigen::Vector3d axis = r.col(2);
     const Eigen::Vector3d in_plane = plane.normal - plane.normal.dot(axis) * axis;

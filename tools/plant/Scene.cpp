@@ -7,10 +7,14 @@
 namespace qrecover::plant {
 
 std::vector<ContactFeature> vehicleContactFeatures(const MotorParams& motor,
-                                                   const ContactParams& contact) {
+                                                   const ContactParams& contact,
+                                                   const Eigen::Vector3d& cg_offset_body_m) {
   std::vector<ContactFeature> features;
+  const double ring_z = contact.ring_z_m.value_or(motor.rotor_plane_z_m);
   for (int i = 0; i < 4; ++i) {
-    features.push_back({motorPositionBody(motor, i), contact.ring_radius_m});
+    Eigen::Vector3d center = motorPositionBody(motor, i);
+    center.z() = ring_z;
+    features.push_back({center, contact.ring_radius_m});
   }
   features.push_back({Eigen::Vector3d(0.0, 0.0, -0.045), 0.0});  // top of the battery
   features.push_back({Eigen::Vector3d(0.0, 0.0, 0.025), 0.0});   // bottom of the body
@@ -18,6 +22,9 @@ std::vector<ContactFeature> vehicleContactFeatures(const MotorParams& motor,
     const Eigen::Vector3d m = motorPositionBody(motor, i);
     features.push_back({m + Eigen::Vector3d(0.0, 0.0, -0.015), 0.0});  // top of the motor bell
     features.push_back({m + Eigen::Vector3d(0.0, 0.0, 0.030), 0.0});   // underside of the arm
+  }
+  for (ContactFeature& f : features) {
+    f.center_body_m -= cg_offset_body_m;  // the frame's geometry seen from the true CG
   }
   return features;
 }

@@ -44,9 +44,12 @@ struct ContactFeature {
   double ring_radius_m = 0.0;                               ///< 0 = a point
 };
 
-/// The default geometry: four rings (indices 0..3 = motors 1..4), then the frame points.
-std::vector<ContactFeature> vehicleContactFeatures(const MotorParams& motor,
-                                                   const ContactParams& contact);
+/// The default geometry: four rings (indices 0..3 = motors 1..4) at contact.ring_z_m (default:
+/// the rotor plane), then the frame points; each relative to the CG, which sits at
+/// `cg_offset_body_m` from the frame's reference point (body FRD).
+std::vector<ContactFeature> vehicleContactFeatures(
+    const MotorParams& motor, const ContactParams& contact,
+    const Eigen::Vector3d& cg_offset_body_m = Eigen::Vector3d::Zero());
 
 /// What the contacts did at one state.
 struct ContactReport {

@@ -84,7 +84,7 @@ void ClosedLoopSim::step() {
   bus_.setTime(now_ns);
   loop_transport_.setTime(now_ns);
   vehicle_.advanceTo(now_ns);
-  faults_.apply(now_ns, escs_, vehicle_.imuRegisters(), this);
+  faults_.apply(now_ns, escs_, vehicle_.imuRegisters(), plant_.quadrotor(), this);
   vehicle_.reportRotorsTo(escs_);
   escs_.step(now_ns);
   if (now_ns >= scheduler_.deadline()) {  // else a period an overrun cycle covers: no cycle
