@@ -35,3 +35,15 @@ qrecover_add_gtest(fault_scenarios_test
   LABELS unit)
 target_compile_definitions(fault_scenarios_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+
+# qrecover-sim as a user runs it: a scenario without a wall is a free release, timed from the
+# release; a wall never touched is said, not reported as a hit at 0 s.
+set(expect ${CMAKE_SOURCE_DIR}/tests/support/expect-run)
+add_test(NAME qrecover_sim_times_a_free_release
+  COMMAND ${expect} 0 "in the target set 0\\.0[0-9]+ s after the release"
+          $<TARGET_FILE:qrecover-sim> --after 0.5 ${CMAKE_CURRENT_SOURCE_DIR}/data/level_release.toml)
+add_test(NAME qrecover_sim_says_the_wall_was_never_touched
+  COMMAND ${expect} 1 "the wall was never touched in the 0.5 s flown after the release"
+          $<TARGET_FILE:qrecover-sim> --after 0.5 ${CMAKE_CURRENT_SOURCE_DIR}/data/wall_out_of_reach.toml)
+set_tests_properties(qrecover_sim_times_a_free_release qrecover_sim_says_the_wall_was_never_touched
+  PROPERTIES LABELS unit)

@@ -87,6 +87,8 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
   const auto total_steps = hold_steps + static_cast<std::int64_t>(spec.after_s * 1000.0);
   bool arm_sent = false;
   double release_s = spec.hold_s;
+  result.free_release = spec.scenario.walls.empty();
+  bool measuring = false;  // since the impact, or since the release of a free release
   double impact_z = 0.0;
   double in_target_since_s = -1.0;
   bool wall_contact = false;
@@ -113,15 +115,16 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
     const double since_release = sim.elapsedS() - release_s;
     const bool ground = s.position_m.z() > -0.15;  // the frame's lowest point is ~5 cm down
     const bool touching_wall = quad.contactActive() && !ground;
-    if (!result.impact && touching_wall) {
-      result.impact = true;
-      result.impact_s = since_release;
+    if (!measuring && (touching_wall || result.free_release)) {
+      measuring = true;
+      result.impact = touching_wall;
+      result.impact_s = result.free_release ? 0.0 : since_release;
       impact_z = s.position_m.z();
     } else if (result.impact && touching_wall && !wall_contact) {
       ++result.wall_contacts;
     }
     wall_contact = touching_wall;
-    if (!result.impact) {
+    if (!measuring) {
       continue;
     }
     const double tilt = tiltDeg(s.q_world_from_body);
@@ -142,7 +145,7 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
       }
     }
   }
-  result.recovered = result.impact && result.time_to_target_s >= 0.0 && !result.crashed;
+  result.recovered = measuring && result.time_to_target_s >= 0.0 && !result.crashed;
   const double impact_abs_s = release_s + result.impact_s;
   if (collision_event_s >= 0.0 && result.impact) {
     result.detection_delay_s = collision_event_s - impact_abs_s;

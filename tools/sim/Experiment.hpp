@@ -5,7 +5,8 @@
 // 50 Hz); then it is released with the scenario's velocity toward the wall and flies until the
 // end. What happens is measured on the plant's truth and the loop's records: the impact, the mode
 // sequence, the time from the impact to the recovery target set, the peak tilt and rate, the
-// altitude lost, a crash (the ground touched).
+// altitude lost, a crash (the ground touched). A scenario without walls is a free release (an
+// attitude and a rate at altitude, e.g. released inverted): its figures count from the release.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -53,12 +54,16 @@ struct ModeStep {
 };
 
 struct ExperimentResult {
-  bool armed = false;             ///< the loop armed before the release
+  bool armed = false;  ///< the loop armed before the release
+  /// No wall in the scene: every figure below that counts from the impact counts from the
+  /// release instead (impact stays false, impact_s 0).
+  bool free_release = false;
   bool impact = false;            ///< the vehicle touched the wall
   double impact_s = 0.0;          ///< time of the first wall contact since the release [s]
   double detection_delay_s = -1;  ///< impact to the detector's collision event [s], -1: none
   /// Back in the target set (tilt <= 3 deg, roll/pitch rates <= 15 deg/s on the truth, for
-  /// 50 ms) without touching the ground; the time from the impact to its entry [s].
+  /// 50 ms) without touching the ground; the time from the impact (free release: from the
+  /// release) to its entry [s].
   bool recovered = false;
   double time_to_target_s = -1.0;
   int wall_contacts = 0;             ///< contact episodes with the wall after the first

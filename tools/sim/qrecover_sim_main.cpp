@@ -1,6 +1,7 @@
 // qrecover-sim: one collision experiment in process, on qrecoverd's own loop core flying the plant
 // (tools/sim/Experiment.hpp): the vehicle held while the daemon comes up and arms, then released
-// toward the wall of a scenario. Prints the mode timeline and the recovery figures.
+// toward the wall of a scenario, or free at altitude when the scenario has no wall (a free
+// release: attitude and rate as given). Prints the mode timeline and the recovery figures.
 //
 //   qrecover-sim [--config FILE] [--baseline] [--after S] [--record CSV] [--truth CSV]
 //                SCENARIO.toml
@@ -25,9 +26,10 @@ int usage() {
       "\n"
       "Flies one collision experiment in process on qrecoverd's loop core and the plant:\n"
       "held still while the IMU comes up and the loop arms and streams a level setpoint at\n"
-      "hover thrust, then released with the scenario's velocity. Prints the recovery\n"
-      "automaton's transitions and the figures (time to the target set, peak tilt and rate,\n"
-      "altitude lost).\n"
+      "hover thrust, then released with the scenario's velocity (and attitude and rates).\n"
+      "Prints the recovery automaton's transitions and the figures (time to the target set,\n"
+      "peak tilt and rate, altitude lost), from the wall hit, or from the release when the\n"
+      "scenario has no wall (a free release).\n"
       "\n"
       "  --config FILE  qrecoverd.toml (default: the embedded defaults)\n"
       "  --baseline     recovery off: the normal controller alone, PX4-like limits\n"
@@ -130,24 +132,30 @@ int main(int argc, char** argv) {
   const qrecover::sim::ExperimentResult r = qrecover::sim::runExperiment(spec);
   std::printf("qrecover-sim: %s, %s: armed %s, ", scenario_path.c_str(),
               baseline ? "baseline" : "recovery strategy", r.armed ? "yes" : "no");
-  if (!r.impact) {
-    std::printf("the vehicle never reached the wall\n");
+  if (r.free_release) {
+    std::printf("free release (no wall): times count from the release\n");
+  } else if (!r.impact) {
+    std::printf("the wall was never touched in the %.1f s flown after the release\n", spec.after_s);
     return 1;
+  } else {
+    std::printf("wall hit %.3f s after the release\n", r.impact_s);
+    std::printf("  detected %.1f ms after the first contact\n", r.detection_delay_s * 1e3);
   }
-  std::printf("wall hit %.3f s after the release\n", r.impact_s);
-  std::printf("  detected %.1f ms after the first contact\n", r.detection_delay_s * 1e3);
   for (const qrecover::sim::ModeStep& m : r.modes) {
     std::printf("  %+7.3f s  -> %-9s (%s)\n", m.time_s, qrecover::control::toString(m.to),
                 qrecover::control::toString(m.cause));
   }
+  const char* origin = r.free_release ? "release" : "impact";
+  if (r.time_to_target_s >= 0.0) {
+    std::printf("  in the target set %.3f s after the %s%s\n", r.time_to_target_s, origin,
+                r.crashed ? ", but the ground was touched" : "");
+  } else {
+    std::printf("  never in the target set\n");
+  }
   std::printf(
-      "  recovered %s%s; peak tilt %.1f deg, peak rate %.0f deg/s, altitude lost %.2f m, crashed "
+      "  recovered %s; peak tilt %.1f deg, peak rate %.0f deg/s, altitude lost %.2f m, crashed "
       "%s, later wall contacts %d\n",
-      r.recovered ? "yes, in the target set " : "no",
-      r.recovered
-          ? (std::to_string(r.time_to_target_s).substr(0, 5) + " s after the impact").c_str()
-          : "",
-      r.peak_tilt_deg, r.peak_rate_deg_s, r.altitude_lost_m, r.crashed ? "yes" : "no",
-      r.wall_contacts);
+      r.recovered ? "yes" : "no", r.peak_tilt_deg, r.peak_rate_deg_s, r.altitude_lost_m,
+      r.crashed ? "yes" : "no", r.wall_contacts);
   return r.recovered ? 0 : 3;
 }
