@@ -1,7 +1,9 @@
-// A small Monte Carlo sweep on the loop core and the plant (40 wall hits, each flown with the
+// A small Monte Carlo sweep of the NOMINAL vehicle (EnvelopeRanges::nominalVehicle(): 0.5-3 m/s,
+// the rings in the rotor plane above the CG, no motor, mass or CG error) on the loop core and
+// the plant (40 wall hits, each flown with the
 // recovery strategy and with the PX4-like baseline, and 10 free-air flights, half of them
 // released at up to 60 deg tilt and 720 deg/s per axis), asserting the envelope claims of
-// issue 5 on these 40 draws (seed 1):
+// the nominal envelope on these 40 draws (seed 1):
 //  - every hit at or below 2 m/s and 30 deg incidence recovers with the strategy (true for
 //    these draws; over the default 1000-draw sweep 404 of 406 do: the two others roll past
 //    155 deg in IDLING, are hit again in RECOVERY and touch the ground 2 m below before levelling
@@ -31,6 +33,7 @@ class SmallSweep : public ::testing::Test {
     spec.runs = 40;
     spec.free_air_runs = 10;
     spec.threads = 2;
+    spec.ranges = EnvelopeRanges::nominalVehicle();
     sweep_ = new SweepResult(runSweep(spec));
     summary_ = new EnvelopeSummary(summarise(*sweep_));
     std::printf("%s", formatText(*summary_).c_str());

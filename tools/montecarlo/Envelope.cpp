@@ -37,6 +37,26 @@ std::mt19937_64 engineFor(std::uint64_t base_seed, Stream stream, std::uint64_t 
   return std::mt19937_64(seq);
 }
 
+// The weak motor, the mass and the CG; the rings placed at the hit height above the true CG.
+void applyVehicleErrors(const EnvelopeSample& s, plant::QuadrotorParams& physics) {
+  physics.motor_thrust_scale[static_cast<std::size_t>(s.weak_motor - 1)] = s.weak_motor_scale;
+  physics.mass.mass_kg *= s.mass_scale;
+  physics.cg_offset_body_m = {s.cg_offset_m[0], s.cg_offset_m[1], s.cg_offset_m[2]};
+  physics.contact.ring_z_m = s.cg_offset_m[2] - s.hit_height_m;
+}
+
+// The vehicle's own errors, drawn after everything else (the order is part of the format).
+void drawVehicleErrors(Uniform& u, const EnvelopeRanges& ranges, EnvelopeSample& s) {
+  s.weak_motor = 1 + static_cast<int>(u.bits() % 4U);
+  s.weak_motor_scale = u(ranges.min_weak_motor_scale, 1.0);
+  s.mass_scale = u(ranges.min_mass_scale, ranges.max_mass_scale);
+  for (double& offset : s.cg_offset_m) {
+    offset = u(-ranges.max_cg_offset_m, ranges.max_cg_offset_m);
+  }
+  const double height = u(ranges.min_hit_height_m, ranges.max_hit_height_m);
+  s.hit_height_m = ranges.hit_height_drawn ? height : s.cg_offset_m[2] - s.rotor_plane_z_m;
+}
+
 plant::Scenario baseScenario(const EnvelopeSample& s, const std::string& name) {
   plant::Scenario scenario;
   scenario.source = name;
@@ -61,18 +81,31 @@ plant::Scenario baseScenario(const EnvelopeSample& s, const std::string& name) {
   }
   scenario.imu_odr_error_ppm = s.imu_odr_error_ppm;
   scenario.imu_seed = s.imu_seed;
+  applyVehicleErrors(s, physics);
   return scenario;
 }
 
 }  // namespace
 
-EnvelopeSample drawSample(std::uint64_t base_seed, Stream stream, std::uint64_t index) {
+EnvelopeRanges EnvelopeRanges::nominalVehicle() {
+  EnvelopeRanges r;
+  r.max_speed_m_s = 3.0;
+  r.min_weak_motor_scale = 1.0;
+  r.min_mass_scale = 1.0;
+  r.max_mass_scale = 1.0;
+  r.max_cg_offset_m = 0.0;
+  r.hit_height_drawn = false;
+  return r;
+}
+
+EnvelopeSample drawSample(std::uint64_t base_seed, Stream stream, std::uint64_t index,
+                          const EnvelopeRanges& ranges) {
   std::mt19937_64 engine = engineFor(base_seed, stream, index);
   Uniform u(engine);
   EnvelopeSample s;
   s.index = index;
   // The order of the draws is part of the format: a new quantity goes at the end.
-  s.speed_m_s = u(0.5, 3.0);
+  s.speed_m_s = u(ranges.min_speed_m_s, ranges.max_speed_m_s);
   s.incidence_deg = u(0.0, 45.0) * (u.coin() ? 1.0 : -1.0);
   s.rotor_plane_z_m = u(-0.06, -0.02);
   s.yaw_deg = u(45.0, 135.0);
@@ -94,6 +127,7 @@ EnvelopeSample drawSample(std::uint64_t base_seed, Stream stream, std::uint64_t 
       rate = u(-720.0, 720.0);
     }
   }
+  drawVehicleErrors(u, ranges, s);
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <initializer_list>
 
 namespace qrecover::montecarlo {
 namespace {
@@ -52,11 +53,30 @@ std::string freeAirLine(const FreeAirStats& f) {
       f.peak_residual_max_m_s2, f.peak_rate_max_deg_s);
 }
 
+// The one class of a run that did not succeed.
+void countFailure(const RunOutcome& r, StrategyStats& s) {
+  const bool levelled = r.time_to_target_s >= 0.0;
+  if (r.recovered) {
+    return;
+  }
+  if (!r.impact) {
+    ++s.no_impact;
+  } else if (r.crashed) {
+    ++(levelled ? s.ground_after_level : s.ground_unlevelled);
+  } else {
+    ++s.never_level;
+  }
+}
+
 }  // namespace
 
 bool Band::contains(const EnvelopeSample& s) const {
+  const double incidence = std::abs(s.incidence_deg);
+  const bool side_ok =
+      side == HitSide::kAny || (side == HitSide::kAtOrAbove) == (s.hit_height_m >= 0.0);
   return s.speed_m_s > min_speed_m_s && s.speed_m_s <= max_speed_m_s &&
-         std::abs(s.incidence_deg) <= max_incidence_deg;
+         incidence <= max_incidence_deg &&
+         (min_incidence_deg == 0.0 || incidence > min_incidence_deg) && side_ok;
 }
 
 std::vector<Band> standardBands() {
@@ -64,7 +84,82 @@ std::vector<Band> standardBands() {
           {"<= 1 m/s", 0.0, 1.0, 90.0},
           {"1-2 m/s", 1.0, 2.0, 90.0},
           {"2-3 m/s", 2.0, 3.0, 90.0},
-          {"<= 2 m/s, <= 30 deg", 0.0, 2.0, 30.0}};
+          {"<= 2 m/s, <= 30 deg", 0.0, 2.0, 30.0},
+          {"3-4 m/s", 3.0, 4.0, 90.0},
+          {"0.5-3 m/s, at/above CG", 0.0, 3.0, 90.0, 0.0, HitSide::kAtOrAbove},
+          {"3-4 m/s, at/above CG", 3.0, 4.0, 90.0, 0.0, HitSide::kAtOrAbove},
+          {"0.5-3 m/s, below CG", 0.0, 3.0, 90.0, 0.0, HitSide::kBelow},
+          {"3-4 m/s, below CG", 3.0, 4.0, 90.0, 0.0, HitSide::kBelow}};
+}
+
+std::vector<Band> gridBands() {
+  static constexpr std::array<double, kGridSpeeds + 1> kSpeeds{0.0, 1.0, 2.0, 3.0, 4.0};
+  static constexpr std::array<double, kGridIncidences + 1> kIncidences{0.0, 15.0, 30.0, 45.0};
+  std::vector<Band> bands;
+  for (const HitSide side : {HitSide::kAtOrAbove, HitSide::kBelow}) {
+    for (std::size_t v = 0; v < kGridSpeeds; ++v) {
+      for (std::size_t a = 0; a < kGridIncidences; ++a) {
+        Band b;
+        b.name = format("%s, %.0f-%.0f m/s, %.0f-%.0f deg",
+                        side == HitSide::kBelow ? "below CG" : "at/above CG", kSpeeds[v],
+                        kSpeeds[v + 1], kIncidences[a], kIncidences[a + 1]);
+        b.min_speed_m_s = kSpeeds[v];
+        b.max_speed_m_s = v + 1 == kGridSpeeds ? 1e9 : kSpeeds[v + 1];
+        b.min_incidence_deg = kIncidences[a];
+        b.max_incidence_deg = a + 1 == kGridIncidences ? 90.0 : kIncidences[a + 1];
+        b.side = side;
+        bands.push_back(b);
+      }
+    }
+  }
+  return bands;
+}
+
+bool DispersionBin::contains(const EnvelopeSample& s) const {
+  const double v = value(s);
+  return (first || v >= lo) && (last || v < hi);
+}
+
+namespace {
+
+// The bins [edges[i], edges[i + 1]) of one dimension, named with `scale` and `digits`.
+void addBins(std::vector<DispersionBin>& bins, const char* dimension,
+             double (*value)(const EnvelopeSample&), std::initializer_list<double> edges,
+             double scale, int digits) {
+  const std::vector<double> e(edges);
+  for (std::size_t i = 0; i + 1 < e.size(); ++i) {
+    bins.push_back({dimension, format("%.*f..%.*f", digits, e[i] * scale, digits, e[i + 1] * scale),
+                    e[i], e[i + 1], i == 0, i + 2 == e.size(), value});
+  }
+}
+
+}  // namespace
+
+std::vector<DispersionBin> dispersionBins() {
+  std::vector<DispersionBin> bins;
+  addBins(
+      bins, "weak motor thrust", [](const EnvelopeSample& s) { return s.weak_motor_scale; },
+      {0.75, 0.80, 0.85, 0.90, 0.95, 1.0}, 1.0, 2);
+  bins.push_back({"weak motor", "1", 0.5, 1.5, true, false,
+                  [](const EnvelopeSample& s) { return static_cast<double>(s.weak_motor); }});
+  for (int m = 2; m <= 4; ++m) {
+    bins.push_back(
+        {"weak motor", std::to_string(m), m - 0.5, m + 0.5, false, m == 4, bins.back().value});
+  }
+  addBins(
+      bins, "mass error %", [](const EnvelopeSample& s) { return s.mass_scale - 1.0; },
+      {-0.15, -0.05, 0.05, 0.15}, 100.0, 0);
+  addBins(
+      bins, "CG offset, horizontal cm",
+      [](const EnvelopeSample& s) { return std::hypot(s.cg_offset_m[0], s.cg_offset_m[1]); },
+      {0.0, 0.005, 0.01, 0.015}, 100.0, 1);
+  addBins(
+      bins, "CG offset, z cm (+ down)", [](const EnvelopeSample& s) { return s.cg_offset_m[2]; },
+      {-0.01, 0.0, 0.01}, 100.0, 1);
+  addBins(
+      bins, "hit height above CG cm", [](const EnvelopeSample& s) { return s.hit_height_m; },
+      {-0.05, -0.025, 0.0, 0.025, 0.05, 0.075, 0.10}, 100.0, 1);
+  return bins;
 }
 
 double percentile(std::vector<double> values, double p) {
@@ -97,6 +192,7 @@ StrategyStats summarise(const std::vector<const RunOutcome*>& runs) {
       ++s.impacts;
       altitudes.push_back(r->altitude_lost_m);
     }
+    countFailure(*r, s);
     if (r->detected) {
       ++s.detected;
       delays.push_back(r->detection_delay_s);
@@ -114,25 +210,64 @@ StrategyStats summarise(const std::vector<const RunOutcome*>& runs) {
   return s;
 }
 
+namespace {
+
+// The samples of a subset (a band or a bin), in sweep order.
+template <class Subset>
+std::vector<const SampleRuns*> samplesIn(const Subset& subset, const SweepResult& sweep) {
+  std::vector<const SampleRuns*> samples;
+  for (const SampleRuns& runs : sweep.collisions) {
+    if (subset.contains(runs.sample)) {
+      samples.push_back(&runs);
+    }
+  }
+  return samples;
+}
+
+// Both strategies' statistics over the same samples.
+void summariseBoth(const std::vector<const SampleRuns*>& samples, StrategyStats& recovery,
+                   StrategyStats& baseline) {
+  std::vector<const RunOutcome*> rec;
+  std::vector<const RunOutcome*> base;
+  for (const SampleRuns* runs : samples) {
+    rec.push_back(&runs->recovery);
+    base.push_back(&runs->baseline);
+  }
+  recovery = summarise(rec);
+  baseline = summarise(base);
+}
+
+BandRow rowOf(const Band& band, const SweepResult& sweep) {
+  BandRow row;
+  row.band = band;
+  const std::vector<const SampleRuns*> samples = samplesIn(band, sweep);
+  summariseBoth(samples, row.recovery, row.baseline);
+  for (const SampleRuns* runs : samples) {
+    row.recovery_only += runs->recovery.recovered && !runs->baseline.recovered ? 1U : 0U;
+    row.baseline_only += runs->baseline.recovered && !runs->recovery.recovered ? 1U : 0U;
+  }
+  return row;
+}
+
+DispersionRow rowOf(const DispersionBin& bin, const SweepResult& sweep) {
+  DispersionRow row;
+  row.bin = bin;
+  summariseBoth(samplesIn(bin, sweep), row.recovery, row.baseline);
+  return row;
+}
+
+}  // namespace
+
 EnvelopeSummary summarise(const SweepResult& sweep) {
   EnvelopeSummary summary;
   for (const Band& band : standardBands()) {
-    BandRow row;
-    row.band = band;
-    std::vector<const RunOutcome*> recovery;
-    std::vector<const RunOutcome*> baseline;
-    for (const SampleRuns& runs : sweep.collisions) {
-      if (!band.contains(runs.sample)) {
-        continue;
-      }
-      recovery.push_back(&runs.recovery);
-      baseline.push_back(&runs.baseline);
-      row.recovery_only += runs.recovery.recovered && !runs.baseline.recovered ? 1U : 0U;
-      row.baseline_only += runs.baseline.recovered && !runs.recovery.recovered ? 1U : 0U;
-    }
-    row.recovery = summarise(recovery);
-    row.baseline = summarise(baseline);
-    summary.rows.push_back(row);
+    summary.rows.push_back(rowOf(band, sweep));
+  }
+  for (const Band& band : gridBands()) {
+    summary.grid.push_back(rowOf(band, sweep));
+  }
+  for (const DispersionBin& bin : dispersionBins()) {
+    summary.dispersions.push_back(rowOf(bin, sweep));
   }
   FreeAirStats& f = summary.free_air;
   for (const FreeAirRun& run : sweep.free_air) {
@@ -147,18 +282,102 @@ EnvelopeSummary summarise(const SweepResult& sweep) {
   return summary;
 }
 
+namespace {
+
+const char* const kGridSides[] = {"at or above the CG", "below the CG"};
+const char* const kGridSpeedNames[] = {"<= 1 m/s", "1-2 m/s", "2-3 m/s", "3-4 m/s"};
+const char* const kGridIncidenceNames[] = {"0-15 deg", "15-30 deg", "30-45 deg"};
+
+std::string percent(const StrategyStats& s) {
+  return s.runs == 0 ? std::string("-") : format("%.1f", 100.0 * s.success_rate);
+}
+
+std::string cell(const BandRow& row) {
+  return format("%s / %s (%zu)", percent(row.recovery).c_str(), percent(row.baseline).c_str(),
+                row.recovery.runs);
+}
+
+std::string gridText(const EnvelopeSummary& summary, bool markdown) {
+  std::string text;
+  for (std::size_t side = 0; side < 2; ++side) {
+    const std::size_t base = side * kGridSpeeds * kGridIncidences;
+    if (base + kGridSpeeds * kGridIncidences > summary.grid.size()) {
+      break;
+    }
+    text += format("\nsuccess %%, recovery / baseline (runs), hits %s:\n", kGridSides[side]);
+    text += markdown
+                ? "\n| speed | 0-15 deg | 15-30 deg | 30-45 deg |\n| --- | ---: | ---: | ---: |\n"
+                : format("%-10s %-22s %-22s %-22s\n", "speed", kGridIncidenceNames[0],
+                         kGridIncidenceNames[1], kGridIncidenceNames[2]);
+    for (std::size_t v = 0; v < kGridSpeeds; ++v) {
+      const std::size_t i = base + v * kGridIncidences;
+      const std::string a = cell(summary.grid[i]);
+      const std::string b = cell(summary.grid[i + 1]);
+      const std::string c = cell(summary.grid[i + 2]);
+      text += markdown ? format("| %s | %s | %s | %s |\n", kGridSpeedNames[v], a.c_str(), b.c_str(),
+                                c.c_str())
+                       : format("%-10s %-22s %-22s %-22s\n", kGridSpeedNames[v], a.c_str(),
+                                b.c_str(), c.c_str());
+    }
+  }
+  return text;
+}
+
+std::string failures(const StrategyStats& s) {
+  return format("%zu / %zu / %zu / %zu", s.ground_after_level, s.ground_unlevelled, s.never_level,
+                s.no_impact);
+}
+
+std::string dispersionText(const EnvelopeSummary& summary, bool markdown) {
+  std::string text;
+  std::string dimension;
+  for (const DispersionRow& row : summary.dispersions) {
+    if (row.bin.dimension != dimension) {
+      dimension = row.bin.dimension;
+      text += markdown
+                  ? format(
+                        "\n| %s | runs | recovery | baseline | recovery fails: ground after "
+                        "level / ground / never level / no hit | baseline fails |\n"
+                        "| --- | ---: | ---: | ---: | ---: | ---: |\n",
+                        dimension.c_str())
+                  : format("\n%-26s %5s %8s %8s  %-24s %-24s\n", dimension.c_str(), "runs",
+                           "recovery", "baseline", "rec fails (gl/g/n/x)", "base fails (gl/g/n/x)");
+    }
+    const std::string rec = failures(row.recovery);
+    const std::string base = failures(row.baseline);
+    text += markdown ? format("| %s | %zu | %s %% | %s %% | %s | %s |\n", row.bin.name.c_str(),
+                              row.recovery.runs, percent(row.recovery).c_str(),
+                              percent(row.baseline).c_str(), rec.c_str(), base.c_str())
+                     : format("  %-24s %5zu %7s%% %7s%%  %-24s %-24s\n", row.bin.name.c_str(),
+                              row.recovery.runs, percent(row.recovery).c_str(),
+                              percent(row.baseline).c_str(), rec.c_str(), base.c_str());
+  }
+  return text;
+}
+
+const char* const kFailureLegend =
+    "failures: gl = the ground touched after levelling (still sinking), g = the ground touched "
+    "before levelling, n = never in the target set (the ground not touched), x = the wall never "
+    "touched";
+
+}  // namespace
+
 std::string formatText(const EnvelopeSummary& summary) {
-  std::string text =
-      format("%-20s %-9s %5s %8s %8s %8s %8s %8s %7s %7s %5s %5s\n", "band", "strategy", "runs",
-             "success", "t50 s", "t95 s", "alt50 m", "alt95 m", "crash", "level", "only", "early");
+  std::string text = format("%-24s %-9s %5s %8s %8s %8s %8s %8s %7s %7s %5s %5s  %s\n", "band",
+                            "strategy", "runs", "success", "t50 s", "t95 s", "alt50 m", "alt95 m",
+                            "crash", "level", "only", "early", "fails gl/g/n/x");
   for (const Line& l : linesOf(summary)) {
-    text += format("%-20s %-9s %5zu %7.1f%% %8s %8s %8.2f %8.2f %6.1f%% %6.1f%% %5zu %5zu\n",
+    text += format("%-24s %-9s %5zu %7.1f%% %8s %8s %8.2f %8.2f %6.1f%% %6.1f%% %5zu %5zu  %s\n",
                    l.band.c_str(), l.strategy, l.stats.runs, 100.0 * l.stats.success_rate,
                    seconds(l.stats.time_median_s).c_str(), seconds(l.stats.time_p95_s).c_str(),
                    l.stats.altitude_lost_median_m, l.stats.altitude_lost_p95_m,
                    100.0 * l.stats.crash_rate, 100.0 * l.stats.levelled_rate, l.only,
-                   l.stats.early_alarms);
+                   l.stats.early_alarms, failures(l.stats).c_str());
   }
+  text += std::string(kFailureLegend) + "\n";
+  text += gridText(summary, false);
+  text += dispersionText(summary, false);
+  text += "\n";
   const StrategyStats& all = summary.rows.front().recovery;
   text += format(
       "strategy detection: %zu of %zu impacts entered COLLISION, delay p95 %.1f ms, max %.1f ms\n",
@@ -169,17 +388,22 @@ std::string formatText(const EnvelopeSummary& summary) {
 
 std::string formatMarkdown(const EnvelopeSummary& summary) {
   std::string text =
-      "| speed band | strategy | runs | success | time to recover, median | p95 | altitude "
-      "lost, median | p95 | crashes | levelled | only this one recovered |\n"
-      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
+      "| band | strategy | runs | success | time to recover, median | p95 | altitude "
+      "lost, median | p95 | crashes | levelled | only this one recovered | fails gl / g / n / x "
+      "|\n"
+      "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const Line& l : linesOf(summary)) {
     text += format(
-        "| %s | %s | %zu | %.1f %% | %s s | %s s | %.2f m | %.2f m | %.1f %% | %.1f %% | %zu |\n",
+        "| %s | %s | %zu | %.1f %% | %s s | %s s | %.2f m | %.2f m | %.1f %% | %.1f %% | %zu | "
+        "%s |\n",
         l.band.c_str(), l.strategy, l.stats.runs, 100.0 * l.stats.success_rate,
         seconds(l.stats.time_median_s).c_str(), seconds(l.stats.time_p95_s).c_str(),
         l.stats.altitude_lost_median_m, l.stats.altitude_lost_p95_m, 100.0 * l.stats.crash_rate,
-        100.0 * l.stats.levelled_rate, l.only);
+        100.0 * l.stats.levelled_rate, l.only, failures(l.stats).c_str());
   }
+  text += "\n" + std::string(kFailureLegend) + ".\n";
+  text += gridText(summary, true);
+  text += dispersionText(summary, true);
   text += "\n" + freeAirLine(summary.free_air) + ".\n";
   return text;
 }

@@ -1,10 +1,14 @@
 #pragma once
-// The envelope's figures: per strategy (recovery, baseline) and speed band, the success rate
+// The envelope's figures: per strategy (recovery, baseline) and band (speed, incidence, the hit
+// at or above the CG or below it), and per dispersion bin (the weak motor's thrust, which motor,
+// the mass error, the CG offset, the hit height), the success rate
 // (recovered: back in the target set without touching the ground), the median and 95th
 // percentile time from the impact to the target set (over the successful runs), the median and
-// 95th percentile altitude lost (over every run that hit the wall), the crash rate; the
-// free-air runs' false-alarm rate. Percentiles interpolate linearly between order statistics
-// (numpy's default), so the median of an even count is the mean of the middle two.
+// 95th percentile altitude lost (over every run that hit the wall), the crash rate, and every
+// failure in one class (the ground touched after levelling, the ground touched before levelling,
+// never in the target set, the wall never touched); the free-air runs' false-alarm rate.
+// Percentiles interpolate linearly between order statistics (numpy's default), so the median of an
+// even count is the mean of the middle two.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -13,17 +17,45 @@
 
 namespace qrecover::montecarlo {
 
-/// A subset of the samples by impact speed and incidence.
+/// Where the wall meets the vehicle against its CG: at or above it (hit_height_m >= 0) or below.
+enum class HitSide { kAny, kAtOrAbove, kBelow };
+
+/// A subset of the samples by impact speed, incidence and hit side.
 struct Band {
   std::string name;
   double min_speed_m_s = 0.0;       ///< exclusive, except the first band's 0
   double max_speed_m_s = 1e9;       ///< inclusive
   double max_incidence_deg = 90.0;  ///< |incidence| <= this, inclusive
+  double min_incidence_deg = 0.0;   ///< |incidence| > this (0: inclusive)
+  HitSide side = HitSide::kAny;
   [[nodiscard]] bool contains(const EnvelopeSample& s) const;
 };
 
-/// all; <= 1, 1-2, 2-3 m/s; and the envelope claim: <= 2 m/s and <= 30 deg.
+/// 0: all; 1-3: <= 1, 1-2, 2-3 m/s; 4: <= 2 m/s and <= 30 deg (the nominal envelope's claim);
+/// 5: 3-4 m/s; 6-9: 0.5-3 and 3-4 m/s at or above the CG, then below it.
 std::vector<Band> standardBands();
+/// Speed (<= 1, 1-2, 2-3, 3-4 m/s) x incidence (0-15, 15-30, 30-45 deg) for each side (at or
+/// above the CG, then below), speed-major within a side: 24 cells.
+std::vector<Band> gridBands();
+inline constexpr std::size_t kGridSpeeds = 4;
+inline constexpr std::size_t kGridIncidences = 3;
+
+/// One bin of one dispersed quantity. The bins of a dimension partition every sample: the first
+/// takes everything below its hi, the last everything from its lo.
+struct DispersionBin {
+  std::string dimension;  ///< e.g. "weak motor thrust"
+  std::string name;       ///< e.g. "0.75-0.80"
+  double lo = 0.0;        ///< inclusive
+  double hi = 0.0;        ///< exclusive
+  bool first = false;
+  bool last = false;
+  double (*value)(const EnvelopeSample&) = nullptr;
+  [[nodiscard]] bool contains(const EnvelopeSample& s) const;
+};
+
+/// The weak motor's thrust, which motor, the mass error, the CG offset (horizontal, vertical),
+/// the hit height; in that order, each dimension's bins in ascending order.
+std::vector<DispersionBin> dispersionBins();
 
 struct StrategyStats {
   std::size_t runs = 0;
@@ -42,6 +74,11 @@ struct StrategyStats {
   std::size_t detected = 0;      ///< impacts the automaton entered COLLISION for
   double detection_delay_p95_s = -1.0;
   double detection_delay_max_s = -1.0;
+  // Every run that did not succeed, in exactly one class (successes + these = runs):
+  std::size_t no_impact = 0;           ///< the wall never touched
+  std::size_t ground_after_level = 0;  ///< levelled, then the ground (still sinking)
+  std::size_t ground_unlevelled = 0;   ///< the ground before ever levelling
+  std::size_t never_level = 0;         ///< never in the target set, the ground not touched
 };
 
 struct BandRow {
@@ -62,8 +99,16 @@ struct FreeAirStats {
   double peak_rate_max_deg_s = 0.0;     ///< the fastest rotation flown
 };
 
+struct DispersionRow {
+  DispersionBin bin;
+  StrategyStats recovery;
+  StrategyStats baseline;
+};
+
 struct EnvelopeSummary {
-  std::vector<BandRow> rows;  ///< standardBands() order; rows[0] is all samples
+  std::vector<BandRow> rows;               ///< standardBands() order; rows[0] is all samples
+  std::vector<BandRow> grid;               ///< gridBands() order
+  std::vector<DispersionRow> dispersions;  ///< dispersionBins() order
   FreeAirStats free_air;
 };
 
@@ -73,9 +118,10 @@ double percentile(std::vector<double> values, double p);
 StrategyStats summarise(const std::vector<const RunOutcome*>& runs);
 EnvelopeSummary summarise(const SweepResult& sweep);
 
-/// A fixed-width table for the terminal.
+/// Fixed-width tables for the terminal: the bands, the speed x incidence grid per side, the
+/// dispersions, the failure classes, the free-air line.
 std::string formatText(const EnvelopeSummary& summary);
-/// The same as Markdown (a table per strategy and band, the free-air line below it).
+/// The same as Markdown.
 std::string formatMarkdown(const EnvelopeSummary& summary);
 
 }  // namespace qrecover::montecarlo

@@ -25,6 +25,7 @@ RunOutcome flyCollision(const EnvelopeSample& sample, bool recovery_enabled) {
   out.altitude_lost_m = r.altitude_lost_m;
   out.peak_tilt_deg = r.peak_tilt_deg;
   out.peak_rate_deg_s = r.peak_rate_deg_s;
+  out.wall_contacts = r.wall_contacts;
   out.modes = r.modeSequence();
   for (const sim::ModeStep& step : r.modes) {
     if (step.to != control::FlightMode::kCollision) {
@@ -88,10 +89,10 @@ SweepResult runSweep(const SweepSpec& spec) {
   result.collisions.resize(spec.runs);
   result.free_air.resize(spec.free_air_runs);
   for (std::size_t i = 0; i < spec.runs; ++i) {
-    result.collisions[i].sample = drawSample(spec.seed, Stream::kCollision, i);
+    result.collisions[i].sample = drawSample(spec.seed, Stream::kCollision, i, spec.ranges);
   }
   for (std::size_t i = 0; i < spec.free_air_runs; ++i) {
-    result.free_air[i].sample = drawSample(spec.seed, Stream::kFreeAir, i);
+    result.free_air[i].sample = drawSample(spec.seed, Stream::kFreeAir, i, spec.ranges);
   }
   // Job j: collision sample j / 2 with the strategy (even j) or the baseline (odd j), then the
   // free-air runs. Each job writes its own slot only.

@@ -27,6 +27,7 @@ struct RunOutcome {
   double altitude_lost_m = 0.0;  ///< lowest point after the impact below the impact's [m]
   double peak_tilt_deg = 0.0;
   double peak_rate_deg_s = 0.0;
+  int wall_contacts = 0;  ///< contact episodes with the wall after the first
   /// The strategy's automaton entered COLLISION: before the impact (a false alarm) / after it.
   bool early_alarm = false;
   bool detected = false;
@@ -51,6 +52,7 @@ struct SweepSpec {
   std::size_t runs = 1000;          ///< collision samples (each flown twice)
   std::size_t free_air_runs = 200;  ///< no-collision runs (with the strategy's config)
   unsigned threads = 2;             ///< worker threads, >= 1
+  EnvelopeRanges ranges;            ///< what the draws span (default: the imperfect vehicle)
   /// Called after each finished run with (done, total), from the workers, serialised.
   std::function<void(std::size_t, std::size_t)> progress;
 };

@@ -1,16 +1,20 @@
-// qrecover-montecarlo: the collision-recovery envelope (issue 5). Draws `--runs` wall hits
-// (Envelope.hpp: speed 0.5-3 m/s, incidence 0-45 deg, hit height, heading, and the dispersed
-// contact, inertia, motor and IMU-clock physics), flies each on the loop core and the plant with
-// the recovery strategy and with the PX4-like baseline, plus `--no-collision-runs` free-air
-// flights for the detector's false-alarm rate, and prints the table per strategy and speed band.
-// Records the figures in bench/results.json (benchmark "monte_carlo_envelope") from optimised
-// builds only.
+// qrecover-montecarlo: the collision-recovery envelope. Draws `--runs` wall hits (Envelope.hpp:
+// speed 0.5-4 m/s, incidence 0-45 deg, hit height 5 cm below to 10 cm above the CG, heading, the
+// dispersed contact, inertia, motor-lag and IMU-clock physics, and the vehicle's own errors: one
+// motor at 0.75-1.0 of its thrust, mass +-15 %, CG offset +-1 cm), flies each on the loop core and
+// the plant with the recovery strategy and with the PX4-like baseline, plus `--no-collision-runs`
+// free-air flights for the detector's false-alarm rate, and prints the tables per strategy and
+// band, speed x incidence per hit side, and dispersion, every failure classified. `--nominal`
+// draws the nominal vehicle's envelope instead (0.5-3 m/s, rings in the rotor plane 2-6 cm above
+// the CG, no motor, mass or CG error). Records the figures in bench/results.json (benchmark
+// "monte_carlo_envelope", or "monte_carlo_envelope_nominal") from optimised builds only.
 //
-//   qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] [--threads N]
+//   qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] [--threads N] [--nominal]
 //                       [--markdown FILE] [--csv FILE] [--file RESULTS] [--no-record]
 
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -18,6 +22,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tools/bench_results/BuildPaths.hpp"
@@ -32,10 +37,9 @@ using qrecover::montecarlo::StrategyStats;
 using qrecover::montecarlo::SweepResult;
 using qrecover::montecarlo::SweepSpec;
 
-constexpr const char* kBenchmark = "monte_carlo_envelope";
-
 struct Options {
   SweepSpec sweep;
+  bool nominal = false;
   std::string markdown;
   std::string csv;
   std::string file = qrecover::bench::defaultResultsPath().string();
@@ -63,7 +67,8 @@ const char* unrepresentativeBuild() {
   std::fprintf(stderr,
                "qrecover-montecarlo: %s\n"
                "usage: qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] "
-               "[--threads N] [--markdown FILE] [--csv FILE] [--file RESULTS] [--no-record]\n",
+               "[--threads N] [--nominal] [--markdown FILE] [--csv FILE] [--file RESULTS] "
+               "[--no-record]\n",
                error);
   std::exit(2);
 }
@@ -84,6 +89,9 @@ Options parse(int argc, char** argv) {
     const bool has_value = i + 1 < argc;
     if (arg == "--no-record") {
       options.record = false;
+    } else if (arg == "--nominal") {
+      options.nominal = true;
+      options.sweep.ranges = qrecover::montecarlo::EnvelopeRanges::nominalVehicle();
     } else if (arg == "--runs" && has_value) {
       options.sweep.runs = number(argv[++i], false);
     } else if (arg == "--no-collision-runs" && has_value) {
@@ -121,65 +129,123 @@ bool writeFile(const std::string& path, const std::string& text) {
 std::string csvOf(const SweepResult& sweep) {
   std::string text =
       "index,speed_m_s,incidence_deg,rotor_plane_z_m,yaw_deg,lead_s,k_n_m,e,mu,jxx_scale,"
-      "jyy_scale,jzz_scale,tau_up_scale,tau_down_scale,odr_ppm,"
+      "jyy_scale,jzz_scale,tau_up_scale,tau_down_scale,odr_ppm,weak_motor,weak_motor_scale,"
+      "mass_scale,cg_x_m,cg_y_m,cg_z_m,hit_height_m,"
       "rec_impact_s,rec_recovered,rec_crashed,rec_t_s,rec_alt_lost_m,rec_peak_tilt_deg,rec_peak_"
       "rate_deg_s,"
       "rec_detection_ms,rec_modes,"
       "base_recovered,base_crashed,base_t_s,base_alt_lost_m,base_peak_tilt_deg,"
-      "base_peak_rate_deg_s\n";
+      "base_peak_rate_deg_s,rec_wall_contacts,base_wall_contacts,base_modes\n";
   char line[1024];
   for (const auto& r : sweep.collisions) {
     const auto& s = r.sample;
     std::snprintf(line, sizeof line,
                   "%llu,%.4f,%.3f,%.4f,%.2f,%.4f,%.0f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,"
-                  "%.4f,%d,%d,%.4f,%.4f,%.1f,%.0f,%.2f,%s,%d,%d,%.4f,%.4f,%.1f,%.0f\n",
+                  "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+                  "%.4f,%d,%d,%.4f,%.4f,%.1f,%.0f,%.2f,%s,%d,%d,%.4f,%.4f,%.1f,%.0f,%d,%d,%s\n",
                   static_cast<unsigned long long>(s.index), s.speed_m_s, s.incidence_deg,
                   s.rotor_plane_z_m, s.yaw_deg, s.lead_s, s.stiffness_n_m, s.restitution,
                   s.friction, s.inertia_scale[0], s.inertia_scale[1], s.inertia_scale[2],
-                  s.tau_up_scale, s.tau_down_scale, s.imu_odr_error_ppm, r.recovery.impact_s,
-                  r.recovery.recovered, r.recovery.crashed, r.recovery.time_to_target_s,
-                  r.recovery.altitude_lost_m, r.recovery.peak_tilt_deg, r.recovery.peak_rate_deg_s,
+                  s.tau_up_scale, s.tau_down_scale, s.imu_odr_error_ppm, s.weak_motor,
+                  s.weak_motor_scale, s.mass_scale, s.cg_offset_m[0], s.cg_offset_m[1],
+                  s.cg_offset_m[2], s.hit_height_m, r.recovery.impact_s, r.recovery.recovered,
+                  r.recovery.crashed, r.recovery.time_to_target_s, r.recovery.altitude_lost_m,
+                  r.recovery.peak_tilt_deg, r.recovery.peak_rate_deg_s,
                   r.recovery.detection_delay_s * 1e3, r.recovery.modes.c_str(),
                   r.baseline.recovered, r.baseline.crashed, r.baseline.time_to_target_s,
-                  r.baseline.altitude_lost_m, r.baseline.peak_tilt_deg, r.baseline.peak_rate_deg_s);
+                  r.baseline.altitude_lost_m, r.baseline.peak_tilt_deg, r.baseline.peak_rate_deg_s,
+                  r.recovery.wall_contacts, r.baseline.wall_contacts, r.baseline.modes.c_str());
     text += line;
   }
   return text;
 }
 
-void recordStrategy(qrecover::bench::ResultsFile& results, const std::string& prefix,
-                    const StrategyStats& s) {
+double percentOf(double rate) {
+  return std::round(rate * 1000.0) / 10.0;
+}
+
+// "weak motor thrust 0.75..0.80" -> "weak_motor_thrust_0p75_to_0p80": a figure name.
+std::string slug(std::string text) {
+  for (std::size_t at = text.find(".."); at != std::string::npos; at = text.find("..")) {
+    text.replace(at, 2, " to ");
+  }
+  std::string out;
+  for (const char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c)) != 0) {
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    } else if (c == '.' && !out.empty() && out.back() != '_') {
+      out += 'p';
+    } else if (c == '-' && (out.empty() || out.back() == '_')) {
+      out += 'm';  // a minus sign
+    } else if (!out.empty() && out.back() != '_') {
+      out += '_';
+    }
+  }
+  while (!out.empty() && (out.back() == '_' || out.back() == 'p')) {
+    out.pop_back();
+  }
+  return out;
+}
+
+void recordStrategy(qrecover::bench::ResultsFile& results, const char* benchmark,
+                    const std::string& prefix, const StrategyStats& s) {
   const auto round3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
-  const auto percent = [](double v) { return std::round(v * 1000.0) / 10.0; };
-  results.record(kBenchmark, prefix + "_success_rate", "%", percent(s.success_rate));
-  results.record(kBenchmark, prefix + "_crash_rate", "%", percent(s.crash_rate));
-  results.record(kBenchmark, prefix + "_t50_s", "s", round3(s.time_median_s));
-  results.record(kBenchmark, prefix + "_t95_s", "s", round3(s.time_p95_s));
-  results.record(kBenchmark, prefix + "_altitude_lost_median_m", "m",
+  results.record(benchmark, prefix + "_success_rate", "%", percentOf(s.success_rate));
+  results.record(benchmark, prefix + "_crash_rate", "%", percentOf(s.crash_rate));
+  results.record(benchmark, prefix + "_t50_s", "s", round3(s.time_median_s));
+  results.record(benchmark, prefix + "_t95_s", "s", round3(s.time_p95_s));
+  results.record(benchmark, prefix + "_altitude_lost_median_m", "m",
                  round3(s.altitude_lost_median_m));
-  results.record(kBenchmark, prefix + "_altitude_lost_p95_m", "m", round3(s.altitude_lost_p95_m));
+  results.record(benchmark, prefix + "_altitude_lost_p95_m", "m", round3(s.altitude_lost_p95_m));
+  const auto count = [&](const char* what, std::size_t n) {
+    results.record(benchmark, prefix + "_fail_" + what, "runs", static_cast<double>(n));
+  };
+  count("ground_after_level", s.ground_after_level);
+  count("ground_unlevelled", s.ground_unlevelled);
+  count("never_level", s.never_level);
+  count("no_impact", s.no_impact);
+}
+
+// Success rates of both strategies for one subset, as <strategy>_success_rate_<name>.
+void recordRates(qrecover::bench::ResultsFile& results, const char* benchmark,
+                 const std::string& name, const StrategyStats& recovery,
+                 const StrategyStats& baseline) {
+  results.record(benchmark, "recovery_success_rate_" + name, "%", percentOf(recovery.success_rate));
+  results.record(benchmark, "baseline_success_rate_" + name, "%", percentOf(baseline.success_rate));
 }
 
 void record(const Options& options, const EnvelopeSummary& summary, double wall_s) {
+  const char* benchmark = options.nominal ? "monte_carlo_envelope_nominal" : "monte_carlo_envelope";
   auto results = qrecover::bench::ResultsFile::open(options.file);
-  const auto percent = [](double v) { return std::round(v * 1000.0) / 10.0; };
-  recordStrategy(results, "recovery", summary.rows[0].recovery);
-  recordStrategy(results, "baseline", summary.rows[0].baseline);
-  // The speed bands and the issue's claim (<= 2 m/s, <= 30 deg), success rates only.
-  const char* band_names[] = {"", "le1ms", "1to2ms", "2to3ms", "le2ms_le30deg"};
-  for (std::size_t i = 1; i < summary.rows.size() && i < 5; ++i) {
-    const std::string band = band_names[i];
-    results.record(kBenchmark, "recovery_success_rate_" + band, "%",
-                   percent(summary.rows[i].recovery.success_rate));
-    results.record(kBenchmark, "baseline_success_rate_" + band, "%",
-                   percent(summary.rows[i].baseline.success_rate));
+  recordStrategy(results, benchmark, "recovery", summary.rows[0].recovery);
+  recordStrategy(results, benchmark, "baseline", summary.rows[0].baseline);
+  // The bands of standardBands(), in its order (rows[0] is "all", above).
+  const char* band_names[] = {"",
+                              "le1ms",
+                              "1to2ms",
+                              "2to3ms",
+                              "le2ms_le30deg",
+                              "3to4ms",
+                              "0p5to3ms_at_above_cg",
+                              "3to4ms_at_above_cg",
+                              "0p5to3ms_below_cg",
+                              "3to4ms_below_cg"};
+  for (std::size_t i = 1; i < summary.rows.size() && i < std::size(band_names); ++i) {
+    recordRates(results, benchmark, band_names[i], summary.rows[i].recovery,
+                summary.rows[i].baseline);
   }
-  results.record(kBenchmark, "false_alarm_rate", "%", percent(summary.free_air.false_alarm_rate));
-  results.record(kBenchmark, "runs", "runs", static_cast<double>(options.sweep.runs));
-  results.record(kBenchmark, "no_collision_runs", "runs",
+  for (const qrecover::montecarlo::DispersionRow& row : summary.dispersions) {
+    if (row.recovery.runs > 0) {
+      recordRates(results, benchmark, slug(row.bin.dimension + " " + row.bin.name), row.recovery,
+                  row.baseline);
+    }
+  }
+  results.record(benchmark, "false_alarm_rate", "%", percentOf(summary.free_air.false_alarm_rate));
+  results.record(benchmark, "runs", "runs", static_cast<double>(options.sweep.runs));
+  results.record(benchmark, "no_collision_runs", "runs",
                  static_cast<double>(options.sweep.free_air_runs));
-  results.record(kBenchmark, "wall_time_s", "s", std::round(wall_s * 10.0) / 10.0);
-  results.record(kBenchmark, "threads", "threads", static_cast<double>(options.sweep.threads));
+  results.record(benchmark, "wall_time_s", "s", std::round(wall_s * 10.0) / 10.0);
+  results.record(benchmark, "threads", "threads", static_cast<double>(options.sweep.threads));
   results.save();
   std::printf("recorded in %s (revision %s)\n", results.path().c_str(),
               results.context().gitRevision.c_str());
@@ -200,9 +266,10 @@ int main(int argc, char** argv) {
   };
   std::printf(
       "qrecover-montecarlo: %zu wall hits x {recovery, baseline} + %zu free-air runs, "
-      "seed %llu, %u threads\n",
+      "seed %llu, %u threads, %s vehicle\n",
       options.sweep.runs, options.sweep.free_air_runs,
-      static_cast<unsigned long long>(options.sweep.seed), options.sweep.threads);
+      static_cast<unsigned long long>(options.sweep.seed), options.sweep.threads,
+      options.nominal ? "nominal" : "imperfect");
   try {
     const auto start = std::chrono::steady_clock::now();
     const SweepResult sweep = qrecover::montecarlo::runSweep(options.sweep);
