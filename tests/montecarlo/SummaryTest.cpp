@@ -57,6 +57,7 @@ SweepResult syntheticSweep(std::size_t n) {
       o.impact = k % 7 != 0;
       o.time_to_target_s = k % 3 == 0 ? -1.0 : 0.3;
       o.crashed = o.impact && k % 5 == 0;
+      o.end_rate_deg_s = k % 2 == 0 ? 5.0 : 40.0;
       o.recovered = o.impact && o.time_to_target_s >= 0.0 && !o.crashed;
       return o;
     };
@@ -83,6 +84,8 @@ TEST(Summary, EveryRunIsASuccessOrInExactlyOneFailureClass) {
   EXPECT_GT(all.ground_after_level, 0U);
   EXPECT_GT(all.ground_unlevelled, 0U);
   EXPECT_GT(all.never_level, 0U);
+  EXPECT_GT(all.never_level_settled, 0U);
+  EXPECT_LT(all.never_level_settled, all.never_level) << "some still move at the end";
 }
 
 TEST(Summary, TheGridAndEachDispersionPartitionTheSamples) {

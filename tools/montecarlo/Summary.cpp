@@ -53,6 +53,9 @@ std::string freeAirLine(const FreeAirStats& f) {
       f.peak_residual_max_m_s2, f.peak_rate_max_deg_s);
 }
 
+// The target set's roll/pitch rate bound (sim::ExperimentResult::recovered).
+constexpr double kTargetRateDegS = 15.0;
+
 // The one class of a run that did not succeed.
 void countFailure(const RunOutcome& r, StrategyStats& s) {
   const bool levelled = r.time_to_target_s >= 0.0;
@@ -65,6 +68,7 @@ void countFailure(const RunOutcome& r, StrategyStats& s) {
     ++(levelled ? s.ground_after_level : s.ground_unlevelled);
   } else {
     ++s.never_level;
+    s.never_level_settled += r.end_rate_deg_s <= kTargetRateDegS ? 1U : 0U;
   }
 }
 
@@ -324,8 +328,8 @@ std::string gridText(const EnvelopeSummary& summary, bool markdown) {
 }
 
 std::string failures(const StrategyStats& s) {
-  return format("%zu / %zu / %zu / %zu", s.ground_after_level, s.ground_unlevelled, s.never_level,
-                s.no_impact);
+  return format("%zu / %zu / %zu (%zu) / %zu", s.ground_after_level, s.ground_unlevelled,
+                s.never_level, s.never_level_settled, s.no_impact);
 }
 
 std::string dispersionText(const EnvelopeSummary& summary, bool markdown) {
@@ -334,14 +338,14 @@ std::string dispersionText(const EnvelopeSummary& summary, bool markdown) {
   for (const DispersionRow& row : summary.dispersions) {
     if (row.bin.dimension != dimension) {
       dimension = row.bin.dimension;
-      text += markdown
-                  ? format(
-                        "\n| %s | runs | recovery | baseline | recovery fails: ground after "
-                        "level / ground / never level / no hit | baseline fails |\n"
-                        "| --- | ---: | ---: | ---: | ---: | ---: |\n",
-                        dimension.c_str())
-                  : format("\n%-26s %5s %8s %8s  %-24s %-24s\n", dimension.c_str(), "runs",
-                           "recovery", "baseline", "rec fails (gl/g/n/x)", "base fails (gl/g/n/x)");
+      text += markdown ? format(
+                             "\n| %s | runs | recovery | baseline | recovery fails: ground after "
+                             "level / ground / never level (settled) / no hit | baseline fails |\n"
+                             "| --- | ---: | ---: | ---: | ---: | ---: |\n",
+                             dimension.c_str())
+                       : format("\n%-26s %5s %8s %8s  %-24s %-24s\n", dimension.c_str(), "runs",
+                                "recovery", "baseline", "rec fails (gl/g/n(s)/x)",
+                                "base fails (gl/g/n(s)/x)");
     }
     const std::string rec = failures(row.recovery);
     const std::string base = failures(row.baseline);
@@ -357,15 +361,16 @@ std::string dispersionText(const EnvelopeSummary& summary, bool markdown) {
 
 const char* const kFailureLegend =
     "failures: gl = the ground touched after levelling (still sinking), g = the ground touched "
-    "before levelling, n = never in the target set (the ground not touched), x = the wall never "
-    "touched";
+    "before levelling, n = never in the target set, the ground not touched (in brackets: of those, "
+    "settled off level at the end, the rates in the target set but the tilt above 3 deg: a steady "
+    "attitude error), x = the wall never touched";
 
 }  // namespace
 
 std::string formatText(const EnvelopeSummary& summary) {
   std::string text = format("%-24s %-9s %5s %8s %8s %8s %8s %8s %7s %7s %5s %5s  %s\n", "band",
                             "strategy", "runs", "success", "t50 s", "t95 s", "alt50 m", "alt95 m",
-                            "crash", "level", "only", "early", "fails gl/g/n/x");
+                            "crash", "level", "only", "early", "fails gl/g/n(s)/x");
   for (const Line& l : linesOf(summary)) {
     text += format("%-24s %-9s %5zu %7.1f%% %8s %8s %8.2f %8.2f %6.1f%% %6.1f%% %5zu %5zu  %s\n",
                    l.band.c_str(), l.strategy, l.stats.runs, 100.0 * l.stats.success_rate,
@@ -389,7 +394,8 @@ std::string formatText(const EnvelopeSummary& summary) {
 std::string formatMarkdown(const EnvelopeSummary& summary) {
   std::string text =
       "| band | strategy | runs | success | time to recover, median | p95 | altitude "
-      "lost, median | p95 | crashes | levelled | only this one recovered | fails gl / g / n / x "
+      "lost, median | p95 | crashes | levelled | only this one recovered | fails gl / g / n (s) / "
+      "x "
       "|\n"
       "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
   for (const Line& l : linesOf(summary)) {

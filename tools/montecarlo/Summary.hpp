@@ -79,6 +79,10 @@ struct StrategyStats {
   std::size_t ground_after_level = 0;  ///< levelled, then the ground (still sinking)
   std::size_t ground_unlevelled = 0;   ///< the ground before ever levelling
   std::size_t never_level = 0;         ///< never in the target set, the ground not touched
+  /// ... of which settled off level at the end (rates in the target set, the tilt above it: a
+  /// steady attitude error, what a controller without integral action leaves under a weak motor
+  /// or an off-centre CG) rather than still moving.
+  std::size_t never_level_settled = 0;
 };
 
 struct BandRow {

@@ -26,6 +26,8 @@ RunOutcome flyCollision(const EnvelopeSample& sample, bool recovery_enabled) {
   out.peak_tilt_deg = r.peak_tilt_deg;
   out.peak_rate_deg_s = r.peak_rate_deg_s;
   out.wall_contacts = r.wall_contacts;
+  out.end_tilt_deg = r.end_tilt_deg;
+  out.end_rate_deg_s = r.end_rate_deg_s;
   out.modes = r.modeSequence();
   for (const sim::ModeStep& step : r.modes) {
     if (step.to != control::FlightMode::kCollision) {

@@ -27,7 +27,9 @@ struct RunOutcome {
   double altitude_lost_m = 0.0;  ///< lowest point after the impact below the impact's [m]
   double peak_tilt_deg = 0.0;
   double peak_rate_deg_s = 0.0;
-  int wall_contacts = 0;  ///< contact episodes with the wall after the first
+  int wall_contacts = 0;        ///< contact episodes with the wall after the first
+  double end_tilt_deg = 0.0;    ///< truth at the end of the run
+  double end_rate_deg_s = 0.0;  ///< roll/pitch rate, truth at the end of the run
   /// The strategy's automaton entered COLLISION: before the impact (a false alarm) / after it.
   bool early_alarm = false;
   bool detected = false;

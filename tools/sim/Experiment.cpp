@@ -131,6 +131,8 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
     result.peak_tilt_deg = std::max(result.peak_tilt_deg, tilt);
     result.peak_rate_deg_s = std::max(result.peak_rate_deg_s, s.rate_rad_s.norm() * kRadToDeg);
     result.altitude_lost_m = std::max(result.altitude_lost_m, s.position_m.z() - impact_z);
+    result.end_tilt_deg = tilt;
+    result.end_rate_deg_s = s.rate_rad_s.head<2>().norm() * kRadToDeg;
     result.crashed = result.crashed || (ground && quad.contactActive());
     const bool in_target = tilt <= 3.0 && s.rate_rad_s.head<2>().norm() * kRadToDeg <= 15.0;
     const double since_impact = since_release - result.impact_s;

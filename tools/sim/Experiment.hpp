@@ -69,6 +69,8 @@ struct ExperimentResult {
   int wall_contacts = 0;             ///< contact episodes with the wall after the first
   double peak_tilt_deg = 0.0;        ///< after the impact, truth
   double peak_rate_deg_s = 0.0;      ///< |omega| after the impact, truth
+  double end_tilt_deg = 0.0;         ///< at the end of the run, truth
+  double end_rate_deg_s = 0.0;       ///< roll/pitch rate at the end of the run, truth
   double altitude_lost_m = 0.0;      ///< the lowest point after the impact below the impact's
   bool crashed = false;              ///< the ground touched
   std::vector<ModeStep> modes;       ///< the recovery automaton's transitions
