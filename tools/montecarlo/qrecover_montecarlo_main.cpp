@@ -135,26 +135,29 @@ std::string csvOf(const SweepResult& sweep) {
       "rate_deg_s,"
       "rec_detection_ms,rec_modes,"
       "base_recovered,base_crashed,base_t_s,base_alt_lost_m,base_peak_tilt_deg,"
-      "base_peak_rate_deg_s,rec_wall_contacts,base_wall_contacts,base_modes\n";
+      "base_peak_rate_deg_s,rec_wall_contacts,base_wall_contacts,base_modes,rec_end_tilt_deg,"
+      "rec_end_rate_deg_s,base_end_tilt_deg,base_end_rate_deg_s\n";
   char line[1024];
   for (const auto& r : sweep.collisions) {
     const auto& s = r.sample;
-    std::snprintf(line, sizeof line,
-                  "%llu,%.4f,%.3f,%.4f,%.2f,%.4f,%.0f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,"
-                  "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                  "%.4f,%d,%d,%.4f,%.4f,%.1f,%.0f,%.2f,%s,%d,%d,%.4f,%.4f,%.1f,%.0f,%d,%d,%s\n",
-                  static_cast<unsigned long long>(s.index), s.speed_m_s, s.incidence_deg,
-                  s.rotor_plane_z_m, s.yaw_deg, s.lead_s, s.stiffness_n_m, s.restitution,
-                  s.friction, s.inertia_scale[0], s.inertia_scale[1], s.inertia_scale[2],
-                  s.tau_up_scale, s.tau_down_scale, s.imu_odr_error_ppm, s.weak_motor,
-                  s.weak_motor_scale, s.mass_scale, s.cg_offset_m[0], s.cg_offset_m[1],
-                  s.cg_offset_m[2], s.hit_height_m, r.recovery.impact_s, r.recovery.recovered,
-                  r.recovery.crashed, r.recovery.time_to_target_s, r.recovery.altitude_lost_m,
-                  r.recovery.peak_tilt_deg, r.recovery.peak_rate_deg_s,
-                  r.recovery.detection_delay_s * 1e3, r.recovery.modes.c_str(),
-                  r.baseline.recovered, r.baseline.crashed, r.baseline.time_to_target_s,
-                  r.baseline.altitude_lost_m, r.baseline.peak_tilt_deg, r.baseline.peak_rate_deg_s,
-                  r.recovery.wall_contacts, r.baseline.wall_contacts, r.baseline.modes.c_str());
+    std::snprintf(
+        line, sizeof line,
+        "%llu,%.4f,%.3f,%.4f,%.2f,%.4f,%.0f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.0f,"
+        "%d,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+        "%.4f,%d,%d,%.4f,%.4f,%.1f,%.0f,%.2f,%s,%d,%d,%.4f,%.4f,%.1f,%.0f,%d,%d,%s,%.2f,%.1f,%.2f,%"
+        ".1f\n",
+        static_cast<unsigned long long>(s.index), s.speed_m_s, s.incidence_deg, s.rotor_plane_z_m,
+        s.yaw_deg, s.lead_s, s.stiffness_n_m, s.restitution, s.friction, s.inertia_scale[0],
+        s.inertia_scale[1], s.inertia_scale[2], s.tau_up_scale, s.tau_down_scale,
+        s.imu_odr_error_ppm, s.weak_motor, s.weak_motor_scale, s.mass_scale, s.cg_offset_m[0],
+        s.cg_offset_m[1], s.cg_offset_m[2], s.hit_height_m, r.recovery.impact_s,
+        r.recovery.recovered, r.recovery.crashed, r.recovery.time_to_target_s,
+        r.recovery.altitude_lost_m, r.recovery.peak_tilt_deg, r.recovery.peak_rate_deg_s,
+        r.recovery.detection_delay_s * 1e3, r.recovery.modes.c_str(), r.baseline.recovered,
+        r.baseline.crashed, r.baseline.time_to_target_s, r.baseline.altitude_lost_m,
+        r.baseline.peak_tilt_deg, r.baseline.peak_rate_deg_s, r.recovery.wall_contacts,
+        r.baseline.wall_contacts, r.baseline.modes.c_str(), r.recovery.end_tilt_deg,
+        r.recovery.end_rate_deg_s, r.baseline.end_tilt_deg, r.baseline.end_rate_deg_s);
     text += line;
   }
   return text;
