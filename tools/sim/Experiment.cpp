@@ -86,6 +86,8 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
   const auto total_steps = hold_steps + static_cast<std::int64_t>(spec.after_s * 1000.0);
   bool arm_sent = false;
   double release_s = spec.hold_s;
+  result.free_release = spec.scenario.walls.empty();
+  bool measuring = false;  // since the impact, or since the release of a free release
   double impact_z = 0.0;
   double in_target_since_s = -1.0;
   bool wall_contact = false;
@@ -112,21 +114,24 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
     const double since_release = sim.elapsedS() - release_s;
     const bool ground = s.position_m.z() > -0.15;  // the frame's lowest point is ~5 cm down
     const bool touching_wall = quad.contactActive() && !ground;
-    if (!result.impact && touching_wall) {
-      result.impact = true;
-      result.impact_s = since_release;
+    if (!measuring && (touching_wall || result.free_release)) {
+      measuring = true;
+      result.impact = touching_wall;
+      result.impact_s = result.free_release ? 0.0 : since_release;
       impact_z = s.position_m.z();
     } else if (result.impact && touching_wall && !wall_contact) {
       ++result.wall_contacts;
     }
     wall_contact = touching_wall;
-    if (!result.impact) {
+    if (!measuring) {
       continue;
     }
     const double tilt = tiltDeg(s.q_world_from_body);
     result.peak_tilt_deg = std::max(result.peak_tilt_deg, tilt);
     result.peak_rate_deg_s = std::max(result.peak_rate_deg_s, s.rate_rad_s.norm() * kRadToDeg);
     result.altitude_lost_m = std::max(result.altitude_lost_m, s.position_m.z() - impact_z);
+    result.end_tilt_deg = tilt;
+    result.end_rate_deg_s = s.rate_rad_s.head<2>().norm() * kRadToDeg;
     result.crashed = result.crashed || (ground && quad.contactActive());
     const bool in_target = tilt <= 3.0 && s.rate_rad_s.head<2>().norm() * kRadToDeg <= 15.0;
     const double since_impact = since_release - result.impact_s;
@@ -141,7 +146,7 @@ ExperimentResult runExperiment(const ExperimentSpec& spec) {
       }
     }
   }
-  result.recovered = result.impact && result.time_to_target_s >= 0.0 && !result.crashed;
+  result.recovered = measuring && result.time_to_target_s >= 0.0 && !result.crashed;
   const double impact_abs_s = release_s + result.impact_s;
   if (collision_event_s >= 0.0 && result.impact) {
     result.detection_delay_s = collision_event_s - impact_abs_s;
