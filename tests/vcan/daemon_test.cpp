@@ -52,6 +52,7 @@ struct DaemonCounters {
   std::uint64_t cycles = 0, late = 0, missed = 0, missed_before_last = 0;
   std::uint64_t silent = 0;  ///< cycles it listened for another master, sending nothing
   std::int64_t first_deadline_ns = 0, last_lateness_ns = 0, last_send_offset_ns = 0;
+  std::int64_t max_lateness_ns = 0;  ///< the latest any cycle woke
 };
 
 // The daemon's closing line: "stopped after N cycles: late wake-ups L, missed periods M, ..."
@@ -73,6 +74,9 @@ DaemonCounters parseCounters(const std::string& log) {
     c.first_deadline_ns = std::stoll(m[1]);
     c.last_lateness_ns = std::stoll(m[2]);
     c.last_send_offset_ns = std::stoll(m[3]);
+  }
+  if (std::regex_search(log, m, std::regex("send offset last -?[0-9]+ ns, max ([0-9]+) ns"))) {
+    c.max_lateness_ns = std::stoll(m[1]);
   }
   if (std::regex_search(log, m, std::regex("silent while listening ([0-9]+) cycles"))) {
     c.silent = std::stoull(m[1]);
@@ -251,40 +255,46 @@ TEST_F(DaemonOnVcan, OneRawCommandPerCycleArmDisarmKillAndCleanShutdown) {
   // listened for another master (1.1 s), sending nothing, not even a broadcast.
   EXPECT_GT(counters.silent, 0U) << daemon_->output();
   EXPECT_EQ(raw.size(), counters.cycles - counters.silent + 1);
-  // The last cycle's command went out (cycles - 1 + the periods missed before it) periods plus
-  // that cycle's lateness plus its send offset (the IMU read and the control before the send,
-  // milliseconds through CUSE in the VM) after the first deadline, within two periods (the time
-  // from wake-up to the cycle's clock read, and the kernel's stamping). The capture's kernel
-  // timestamps are the judge; the first frame is not used as the origin because in the VM the
-  // first cycle runs cold code (TCG translates it) and sends late.
+  // The last cycle's command went out between that cycle's start, (cycles - 1 + the periods
+  // missed before it) periods plus its lateness after the first deadline, and the daemon's clock
+  // read just after the write returned (its send offset). Both ends are the daemon's own
+  // accounting, so a slow or preempted VM moves them with the frame: the only slack is one period
+  // for the kernel's stamping. The capture's kernel timestamps are the judge; the first frame is
+  // not used as the origin because in the VM the first cycle runs cold code (TCG translates it)
+  // and sends late.
   ASSERT_GE(raw.size(), 3U);
   ASSERT_GT(counters.first_deadline_ns, 0) << daemon_->output();
   EXPECT_GE(raw.front().timestamp_ns, counters.first_deadline_ns);
   const std::int64_t span_ns = raw[raw.size() - 2].timestamp_ns - counters.first_deadline_ns;
-  const std::int64_t expected_ns =
+  const std::int64_t cycle_start_ns =
       static_cast<std::int64_t>(counters.cycles - 1 + counters.missed_before_last) * kPeriodNs +
-      counters.last_lateness_ns + counters.last_send_offset_ns;
-  EXPECT_NEAR(static_cast<double>(span_ns), static_cast<double>(expected_ns), 2.0 * kPeriodNs)
+      counters.last_lateness_ns;
+  const auto first_intervals_us = [&] {
+    std::string text;
+    for (std::size_t i = 1; i < std::min<std::size_t>(raw.size(), 30); ++i) {
+      text += " " + std::to_string((raw[i].timestamp_ns - raw[i - 1].timestamp_ns) / 1000);
+    }
+    return text;
+  };
+  EXPECT_GE(span_ns, cycle_start_ns - kPeriodNs)
       << "cycles " << counters.cycles << " missed " << counters.missed_before_last
-      << "; first intervals [us]:" << [&] {
-           std::string text;
-           for (std::size_t i = 1; i < std::min<std::size_t>(raw.size(), 30); ++i) {
-             text += " " + std::to_string((raw[i].timestamp_ns - raw[i - 1].timestamp_ns) / 1000);
-           }
-           return text;
-         }();
+      << "; first intervals [us]:" << first_intervals_us();
+  EXPECT_LE(span_ns, cycle_start_ns + counters.last_send_offset_ns + kPeriodNs)
+      << "cycles " << counters.cycles << " missed " << counters.missed_before_last
+      << "; first intervals [us]:" << first_intervals_us();
 
-  // ArmingStatus at 2 Hz and NodeStatus at 1 Hz, scheduled by time: no gap
-  // longer than the period (beyond the VM's wake-up jitter, 50 ms here), and
-  // the counts of a run this long. A state change sends ArmingStatus (and a
+  // ArmingStatus at 2 Hz and NodeStatus at 1 Hz, scheduled by time: no gap longer than the
+  // period plus the latest any cycle woke (the daemon's own accounting of the VM's jitter) and a
+  // loop period, and the counts of a run this long. A state change sends ArmingStatus (and a
   // health change NodeStatus) at once, in between.
   ASSERT_FALSE(node_status.empty());
   EXPECT_GE(arming.front().timestamp_ns, raw.front().timestamp_ns);
   EXPECT_GE(node_status.front().timestamp_ns, raw.front().timestamp_ns);
   const double span_s =
       static_cast<double>(raw[raw.size() - 2].timestamp_ns - raw.front().timestamp_ns) * 1e-9;
-  EXPECT_LE(maxIntervalS(arming), 0.5 + 0.05);
-  EXPECT_LE(maxIntervalS(node_status), 1.0 + 0.05);
+  const double jitter_s = static_cast<double>(counters.max_lateness_ns + kPeriodNs) * 1e-9;
+  EXPECT_LE(maxIntervalS(arming), 0.5 + jitter_s);
+  EXPECT_LE(maxIntervalS(node_status), 1.0 + jitter_s);
   EXPECT_GE(static_cast<double>(arming.size()), 2.0 * span_s - 1.0);
   EXPECT_LE(static_cast<double>(arming.size()), 2.0 * span_s + 6.0);
   EXPECT_GE(static_cast<double>(node_status.size()), span_s - 1.0);
