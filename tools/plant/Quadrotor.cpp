@@ -60,6 +60,9 @@ RigidBodyDerivative Quadrotor::derivative(const RigidBodyState& state,
     const Wrench drag = dragWrench(params_.drag, state);
     total.force_world_n += drag.force_world_n;
     total.torque_body_n_m += drag.torque_body_n_m;
+    const Wrench rotor = rotorDragWrench(params_.drag, params_.motor, state, speed_rad_s);
+    total.force_world_n += rotor.force_world_n;
+    total.torque_body_n_m += rotor.torque_body_n_m;
   }
   if (params_.contact_enabled) {
     const ContactReport c = contact_model_.evaluate(state);

@@ -346,6 +346,8 @@ void readPhysics(TableReader r, QuadrotorParams& p) {
       r.number("drag_quadratic_n_per_m2_s2", d.quadratic_n_per_m2_s2, 0.0, 10.0);
   d.rotational_n_m_per_rad_s =
       r.number("drag_rotational_n_m_per_rad_s", d.rotational_n_m_per_rad_s, 0.0, 1.0);
+  d.rotor_n_per_rad_s_m_s =
+      r.number("drag_rotor_n_per_rad_s_m_s", d.rotor_n_per_rad_s_m_s, 0.0, 1e-3);
   BatteryParams& b = p.battery;
   b.capacity_mah = r.number("battery_capacity_mah", b.capacity_mah, 10.0, 100000.0);
   b.internal_resistance_ohm =
