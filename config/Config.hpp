@@ -92,6 +92,9 @@ struct Estimator {
   double accel_max_rate_deg_s;  // [deg/s]
   double boost_kp;              // [1/s]
   double boost_duration_s;      // [s]
+  double drag_linear;           // [1/s] 0: no drag model
+  double drag_quadratic;        // [1/m]
+  double drag_bandwidth;        // [rad/s]
 
   bool operator==(const Estimator&) const = default;
 };

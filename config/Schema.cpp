@@ -171,6 +171,18 @@ const std::vector<KeySpec>& schema() {
       {"estimator", "boost_duration_s", "s", FloatRange{0.0, 5.0}, floatValue(0.5),
        "How long the boosted gain lasts once the accelerometer is accepted again.",
        bind<&Config::estimator, &Estimator::boost_duration_s>()},
+      {"estimator", "drag_linear", "1/s", FloatRange{0.0, 2.0}, floatValue(0.23),
+       "Linear drag per unit mass at hover, rotors' 0.20 and body's 0.04 (docs/VEHICLE.md): in "
+       "flight the tilt is corrected from the velocity it measures, true under a sustained "
+       "acceleration. 0: from the direction of f only.",
+       bind<&Config::estimator, &Estimator::drag_linear>()},
+      {"estimator", "drag_quadratic", "1/m", FloatRange{0.0, 1.0}, floatValue(0.019),
+       "Quadratic body drag per unit mass (0.01 N/(m/s)^2 on 0.536 kg), as PX4's EKF2_BCOEF.",
+       bind<&Config::estimator, &Estimator::drag_quadratic>()},
+      {"estimator", "drag_bandwidth", "rad/s", FloatRange{0.05, 5.0}, floatValue(0.5),
+       "Bandwidth of the drag-aided tilt loop: higher settles faster, passes more vibration; 0.5 "
+       "settles in about 5 s.",
+       bind<&Config::estimator, &Estimator::drag_bandwidth>()},
 
       // [control]
       {"control", "attitude_gain", "1/s", FloatRange{0.1, 50.0}, floatArray({6.5, 6.5, 2.8}),

@@ -47,7 +47,7 @@ Eigen::Quaterniond levelAttitudeFromSpecificForce(const Eigen::Vector3d& specifi
 }
 
 AttitudeEstimator::AttitudeEstimator(const AttitudeEstimatorConfig& config) noexcept
-    : config_(config) {
+    : config_(config), drag_(config.drag) {
   // sin^2 of the limit, for limits up to 90 deg (beyond that every acute error qualifies).
   const double limit = std::min(config_.bias_learn_max_error_rad, std::numbers::pi / 2.0);
   bias_learn_max_sin2_ = limit >= std::numbers::pi / 2.0 ? 2.0 : std::sin(limit) * std::sin(limit);
@@ -69,6 +69,7 @@ void AttitudeEstimator::reset(const Eigen::Quaterniond& q_world_from_body,
   boost_armed_ = false;
   init_accel_sum_m_s2_.setZero();
   init_count_ = 0;
+  drag_.reset();
 }
 
 const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
@@ -78,6 +79,7 @@ const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
   e.accel_clipped = sample.accel_clipped;
   e.gyro_clipped = sample.gyro_clipped;
   e.accel_fused = false;
+  e.drag_aided = false;
   e.boosted = false;
   if (sample.accel_clipped) {
     ++e.accel_clipped_samples;
@@ -95,11 +97,22 @@ const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
   // gravity: tumbling after a hit with the motors at 1 g, it reads its thrust (1 g along body z,
   // which the magnitude gate passes) at a wrong direction by the whole tilt.
   const double rate_rad_s = (sample.gyro_rad_s - e.gyro_bias_rad_s).norm();
-  const bool accel_usable = deviation_m_s2 < config_.accel_gate_g * kGravity_m_s2 &&
-                            rate_rad_s < config_.accel_max_rate_rad_s && !sample.accel_clipped &&
-                            !collision_flagged;
+  // In flight with the drag model an acceleration is no reason to reject: the thrust along z
+  // accelerates the vehicle without touching the rotor-plane reading the model explains. The
+  // gate is then on what the model does not explain (a contact), and never on |f|: a gate on |f|
+  // near the noise would pick the samples whose noise hides a tilt error, and bias the loop.
+  const bool explained = flyingWithDrag()
+                             ? sample.accel_m_s2.allFinite() &&
+                                   drag_.innovation(e.q_world_from_body, sample.accel_m_s2).norm() <
+                                       config_.drag.innovation_gate_m_s2
+                             : deviation_m_s2 < config_.accel_gate_g * kGravity_m_s2;
+  const bool accel_usable = explained && rate_rad_s < config_.accel_max_rate_rad_s &&
+                            !sample.accel_clipped && !collision_flagged;
   if (!accel_usable) {
     ++e.accel_rejected_samples;
+    // A hit (or a mode that distrusts the accelerometer) leaves the attitude suspect; a gate
+    // that a manoeuvre fails does not.
+    flagged_since_fused_ = flagged_since_fused_ || collision_flagged || sample.accel_clipped;
   }
 
   if (!e.initialised) {
@@ -145,33 +158,60 @@ void AttitudeEstimator::initialiseFrom(const ImuSample& sample, bool accel_usabl
   init_count_ = 0;
 }
 
+Eigen::Vector3d AttitudeEstimator::tiltError(const ImuSample& sample, double dt_s,
+                                             bool& acute) noexcept {
+  AttitudeEstimate& e = estimate_;
+  acute = true;
+  if (flyingWithDrag()) {
+    // In flight the specific force is thrust and drag: its direction is not the vertical, but the
+    // drag it holds measures the body's velocity (RotorDragObserver). The velocity runs on
+    // through the boost, whose fast pull is Mahony's (the error after a tumble is large).
+    const Eigen::Vector3d drag_error = drag_.fuse(e.q_world_from_body, sample.accel_m_s2, dt_s);
+    if (drag_.tiltValid() && !e.boosted) {
+      e.drag_aided = true;
+      return drag_error;
+    }
+  } else {
+    drag_.reset();  // on the ground, at rest
+  }
+  // Mahony: the measured and the estimated direction of the specific force at rest, in body.
+  // Their cross product is the tilt error; a rotation about it moves the estimate toward the
+  // measurement. It lies in the plane normal to the estimated vertical, i.e. about a horizontal
+  // world axis, so it never changes yaw.
+  const Eigen::Vector3d measured = sample.accel_m_s2.normalized();
+  const Eigen::Vector3d estimated =
+      e.q_world_from_body.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
+  Eigen::Vector3d tilt_error = measured.cross(estimated);
+  acute = measured.dot(estimated) > 0.0;
+  if (!acute) {
+    // |e| = sin(angle) fades toward 180 deg, where an estimate left upside down by an impact
+    // would stall: beyond 90 deg correct at the full rate, about any axis normal to the
+    // estimated vertical when the two are opposite.
+    const double norm = tilt_error.norm();
+    tilt_error = norm > 1e-6 ? Eigen::Vector3d(tilt_error / norm) : estimated.unitOrthogonal();
+  }
+  return tilt_error;
+}
+
 void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
                                   double dt_s) noexcept {
   AttitudeEstimate& e = estimate_;
   const std::int64_t now_ns = sample.time_ns;
   Eigen::Vector3d correction_rad_s = Eigen::Vector3d::Zero();
   if (accel_usable) {
-    if (boost_armed_ || now_ns - last_fused_ns_ > secondsToNs(config_.boost_after_rejection_s)) {
+    // In flight the drag model's velocity ran on through a manoeuvre's rejection, so its
+    // correction stays true; Mahony's boost would pull the tilt toward a specific force that
+    // the acceleration turns. Only a suspect attitude (a hit, clipping, a gap) is boosted there.
+    const bool long_rejection =
+        now_ns - last_fused_ns_ > secondsToNs(config_.boost_after_rejection_s) &&
+        (!flyingWithDrag() || flagged_since_fused_);
+    if (boost_armed_ || long_rejection) {
       boost_until_ns_ = now_ns + secondsToNs(config_.boost_duration_s);
       boost_armed_ = false;
     }
     e.boosted = now_ns < boost_until_ns_;
-    // Mahony: the measured and the estimated direction of the specific force at rest, in body.
-    // Their cross product is the tilt error; a rotation about it moves the estimate toward the
-    // measurement. It lies in the plane normal to the estimated vertical, i.e. about a horizontal
-    // world axis, so it never changes yaw.
-    const Eigen::Vector3d measured = sample.accel_m_s2.normalized();
-    const Eigen::Vector3d estimated =
-        e.q_world_from_body.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0);
-    Eigen::Vector3d tilt_error = measured.cross(estimated);
-    const bool acute = measured.dot(estimated) > 0.0;
-    if (!acute) {
-      // |e| = sin(angle) fades toward 180 deg, where an estimate left upside down by an impact
-      // would stall: beyond 90 deg correct at the full rate, about any axis normal to the
-      // estimated vertical when the two are opposite.
-      const double norm = tilt_error.norm();
-      tilt_error = norm > 1e-6 ? Eigen::Vector3d(tilt_error / norm) : estimated.unitOrthogonal();
-    }
+    bool acute = true;
+    const Eigen::Vector3d tilt_error = tiltError(sample, dt_s, acute);
     // The bias learns from small steady errors only, never from a transient or a boost. The
     // angle is below the limit when |e| = sin(angle) is and the angle is acute.
     const bool small_error = acute && tilt_error.squaredNorm() < bias_learn_max_sin2_;
@@ -180,13 +220,20 @@ void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
       e.gyro_bias_rad_s =
           (e.gyro_bias_rad_s - config_.ki * dt_s * tilt_error).cwiseMax(-limit).cwiseMin(limit);
     }
-    correction_rad_s = (e.boosted ? config_.boost_kp : config_.kp) * tilt_error;
+    const double gain =
+        e.boosted ? config_.boost_kp : (e.drag_aided ? drag_.tiltGain() : config_.kp);
+    correction_rad_s = gain * tilt_error;
     e.accel_fused = true;
     last_fused_ns_ = now_ns;
+    flagged_since_fused_ = false;
+  } else if (drag_.enabled()) {
+    // A hit, a tumble, a hard manoeuvre: the accelerometer still measures the velocity's change.
+    drag_.propagate(e.q_world_from_body, sample.accel_m_s2, dt_s);
   }
   const Eigen::Vector3d omega_rad_s = sample.gyro_rad_s - e.gyro_bias_rad_s + correction_rad_s;
   // q' = q (x) (0, w/2): the exact step for a body rate constant over dt.
   e.q_world_from_body = (e.q_world_from_body * expPure(0.5 * dt_s * omega_rad_s)).normalized();
+  e.velocity_world_m_s = drag_.velocityWorld();
 }
 
 void AttitudeEstimator::refreshOutputs(const ImuSample& sample) noexcept {

@@ -6,6 +6,12 @@
 // the tumble after it the attitude is pure gyro integration; after a long rejection a boosted gain
 // pulls the tilt back within about 0.5 s.
 //
+// In flight the accelerometer reads thrust and drag, not gravity: a sustained tilt that accelerates
+// the vehicle passes the gate and reads as level. With a drag model (`drag`, on by default for the
+// paper's airframe) the tilt correction in flight comes from RotorDragObserver instead: the body
+// velocity the rotor drag measures against the one the estimated attitude predicts. On the ground
+// (expected thrust below drag_min_thrust_n) and in the boost after a rejection it is Mahony's.
+//
 // Yaw is unobservable without a magnetometer: the correction is the tilt error only (a rotation
 // about a horizontal world axis), so it never turns the heading. Gyro bias about the world
 // vertical is likewise unobservable in flight; seed it from GyroBiasCalibrator before arming.
@@ -16,11 +22,9 @@
 #include <cstdint>
 
 #include "estimation/ImuSample.hpp"
+#include "estimation/RotorDragObserver.hpp"
 
 namespace qrecover::estimation {
-
-/// Standard gravity [m/s^2]; gravity in world NED is (0, 0, +kGravity_m_s2).
-inline constexpr double kGravity_m_s2 = 9.80665;
 
 struct AttitudeEstimatorConfig {
   /// Proportional gain of the tilt correction [1/s], range [0, 20]. The tilt error decays as
@@ -31,7 +35,8 @@ struct AttitudeEstimatorConfig {
   /// at about ki / kp: a bias is learnt within some 10-30 s of flight (PX4's ATT_W_GYRO_BIAS 0.1).
   double ki = 0.1;
   /// Accelerometer gate [g], range (0, 1]: a sample corrects the tilt only when
-  /// | |f| - g | < accel_gate_g * g (PX4, Betaflight: 0.9-1.1 g).
+  /// | |f| - g | < accel_gate_g * g (PX4, Betaflight: 0.9-1.1 g); in flight with the drag model
+  /// the gate is RotorDragObserverConfig::innovation_gate_m_s2 instead.
   double accel_gate_g = 0.1;
   /// Rate gate [rad/s], range (0, 35]: the accelerometer corrects the tilt only while the body
   /// turns slower than this. In steady flight the specific force is gravity plus small
@@ -45,6 +50,7 @@ struct AttitudeEstimatorConfig {
   double boost_duration_s = 0.5;
   /// A rejection of the accelerometer longer than this arms the boost [s], range [0, 10]; so do
   /// a clipped gyro sample and a gap in the samples (the integrated attitude is then suspect).
+  /// In flight with the drag model only a rejection with a collision flag or clipping in it does.
   double boost_after_rejection_s = 0.1;
   /// Limit of each axis of the gyro bias estimate [rad/s], range [0, 1]: 0.1 rad/s = 5.7 deg/s,
   /// above any MEMS gyro's zero-rate offset after calibration (ICM-42688-P: +-0.5 deg/s).
@@ -59,6 +65,12 @@ struct AttitudeEstimatorConfig {
   double max_dt_s = 0.02;
   /// Accepted accelerometer samples averaged for the initial roll and pitch, range [1, 1000].
   std::uint32_t init_samples = 10;
+  /// The drag model of the tilt correction in flight (drag_per_s = 0: Mahony's correction always).
+  RotorDragObserverConfig drag{};
+  /// The drag model holds only in flight: with an expected thrust (setExpectedThrust) below this
+  /// [N] the vehicle is taken to be on the ground, at rest. Half the weight of the paper's
+  /// airframe (0.536 kg); the daemon sets half the config's.
+  double drag_min_thrust_n = 2.63;
 };
 
 struct AttitudeEstimate {
@@ -71,8 +83,11 @@ struct AttitudeEstimate {
   Eigen::Vector3d accel_world_m_s2 = Eigen::Vector3d::Zero();
   /// The gyro bias estimate: true rate = gyro - gyro_bias_rad_s [rad/s].
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
-  bool initialised = false;    ///< roll and pitch have been set (from the accelerometer or reset)
-  bool accel_fused = false;    ///< this sample corrected the tilt
+  bool initialised = false;  ///< roll and pitch have been set (from the accelerometer or reset)
+  bool accel_fused = false;  ///< this sample corrected the tilt
+  bool drag_aided = false;   ///< ... from the drag model (else from the direction of f)
+  /// The drag observer's velocity in world NED [m/s] (zero while it is off or on the ground).
+  Eigen::Vector3d velocity_world_m_s = Eigen::Vector3d::Zero();
   bool boosted = false;        ///< this sample was fused with boost_kp
   bool accel_clipped = false;  ///< this sample's accelerometer clipped
   bool gyro_clipped = false;   ///< this sample's gyro clipped
@@ -106,10 +121,20 @@ class AttitudeEstimator {
   const AttitudeEstimate& estimate() const noexcept { return estimate_; }
   const AttitudeEstimatorConfig& config() const noexcept { return config_; }
 
+  /// The thrust the motors are commanded to [N], held until the next call: whether the vehicle
+  /// flies, for the drag model.
+  void setExpectedThrust(double thrust_n) noexcept { expected_thrust_n_ = thrust_n; }
+
  private:
   void initialiseFrom(const ImuSample& sample, bool accel_usable) noexcept;
   void integrate(const ImuSample& sample, bool accel_usable, double dt_s) noexcept;
   void refreshOutputs(const ImuSample& sample) noexcept;
+  /// The tilt error of the drag model, or of the specific force's direction; `acute` false when
+  /// the latter is beyond 90 deg.
+  Eigen::Vector3d tiltError(const ImuSample& sample, double dt_s, bool& acute) noexcept;
+  bool flyingWithDrag() const noexcept {
+    return drag_.enabled() && expected_thrust_n_ >= config_.drag_min_thrust_n;
+  }
 
   AttitudeEstimatorConfig config_;
   AttitudeEstimate estimate_;
@@ -119,7 +144,10 @@ class AttitudeEstimator {
   std::int64_t last_fused_ns_ = 0;    // last sample that corrected the tilt (or init/reset)
   std::int64_t boost_until_ns_ = 0;   // boosted while time_ns < this
   bool boost_armed_ = false;          // the next fused sample starts the boost
+  bool flagged_since_fused_ = false;  // a collision flag or clipping since the last fused sample
   double bias_learn_max_sin2_ = 0.0;  // sin^2(bias_learn_max_error_rad)
+  RotorDragObserver drag_;
+  double expected_thrust_n_ = 0.0;
 };
 
 /// Roll and pitch [rad] (yaw 0) of the attitude whose accelerometer reads `specific_force` at

@@ -32,6 +32,10 @@ ImuPipelineConfig imuPipelineConfigFrom(const config::Config& config) noexcept {
       config.estimator.accel_max_rate_deg_s * 3.14159265358979323846 / 180.0;
   pipeline.estimator.boost_kp = config.estimator.boost_kp;
   pipeline.estimator.boost_duration_s = config.estimator.boost_duration_s;
+  pipeline.estimator.drag.drag_per_s = config.estimator.drag_linear;
+  pipeline.estimator.drag.quadratic_drag_per_m = config.estimator.drag_quadratic;
+  pipeline.estimator.drag.bandwidth_rad_s = config.estimator.drag_bandwidth;
+  pipeline.estimator.drag_min_thrust_n = 0.5 * config.airframe.mass_kg * estimation::kGravity_m_s2;
   pipeline.detector.threshold_m_s2 =
       config.recovery.collision_threshold_g * estimation::kGravity_m_s2;
   pipeline.detector.hold_s = config.recovery.detector_hold_s;

@@ -61,6 +61,7 @@ class ImuSampleStage {
   void setFlightContext(double expected_thrust_n, bool accelerometer_untrusted) noexcept {
     expected_thrust_n_ = expected_thrust_n;
     accelerometer_untrusted_ = accelerometer_untrusted;
+    estimator_.setExpectedThrust(expected_thrust_n);
   }
   /// ImuPipeline::seed.
   void seed(const Eigen::Quaterniond& attitude, const Eigen::Vector3d& gyro_bias_rad_s) noexcept {

@@ -70,8 +70,12 @@ double tiltDeg(const Eigen::Quaterniond& q) {
   return std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
 }
 
-RunResult run(const Scenario& s, const CollisionDetectorConfig& config = {},
+RunResult run(Scenario s, const CollisionDetectorConfig& config = {},
               const CommandSchedule& schedule = nullptr) {
+  // The scripted hits (motors at a fixed command, no controller) were laid out for a plant
+  // without rotor drag: with it, the free tumble at hover thrust after the 2 m/s hit drifts back
+  // into the wall three more times. What is tested is the detector on the hit, not that tumble.
+  s.physics.drag.rotor_n_per_rad_s_m_s = 0.0;
   ScenarioPlant plant(s, 0);
   Quadrotor& quad = plant.quadrotor();
   const ImuMounting mounting(s.imu.body_from_sensor, Eigen::Vector3d::Zero(),

@@ -121,6 +121,10 @@ HitFigures runHit(const char* scenario_file) {
   const double approach_m = 0.6;
   hit.duration_s += (approach_m - hit.impact_gap_m) / hit.velocity_m_s.norm();
   hit.impact_gap_m = approach_m;
+  // The scripted hit (motors at the hover command, no controller) was laid out for a plant
+  // without rotor drag, which would slow the approach (the 0.5 m/s run never reaches the wall)
+  // and change the free tumble after it. What is tested is the IMU path through the hit.
+  hit.physics.drag.rotor_n_per_rad_s_m_s = 0.0;
   rest.imu = hit.imu;  // the same sensor: its biases are what the calibration measures
   rest.imu_seed = hit.imu_seed + 100;
   const estimation::ImuMounting mounting = calibratedMounting(hit.imu);

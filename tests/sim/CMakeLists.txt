@@ -35,3 +35,9 @@ qrecover_add_gtest(fault_scenarios_test
   LABELS unit)
 target_compile_definitions(fault_scenarios_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+
+# The attitude estimate under a sustained tilt of the thrust (rotor drag), in closed loop.
+qrecover_add_gtest(sustained_thrust_tilt_test
+  SOURCES SustainedThrustTiltTest.cpp
+  LIBS qrecover_sim
+  LABELS unit)
