@@ -67,6 +67,45 @@ void estimatorStep(benchmark::State& state) {
 }
 BENCHMARK(estimatorStep);
 
+// In flight with the drag model (the daemon's default): the tilt corrected from the velocity the
+// rotor drag measures (RotorDragObserver). Hover with noise, as the model sees flight: a body
+// turning under a specific force that stays level (the inputs above) is no flight it explains.
+void estimatorStepDragAided(benchmark::State& state) {
+  static const std::vector<estimation::ImuSample> in = [] {
+    std::mt19937_64 rng(8);
+    std::normal_distribution<double> noise(0.0, 0.05);
+    std::vector<estimation::ImuSample> table(kInputs);
+    for (estimation::ImuSample& s : table) {
+      s.accel_m_s2 = {noise(rng), noise(rng), -estimation::kGravity_m_s2 + noise(rng)};
+      s.gyro_rad_s = {noise(rng), noise(rng), noise(rng)};
+    }
+    return table;
+  }();
+  estimation::AttitudeEstimatorConfig config;
+  config.drag.drag_per_s = 0.23;
+  config.drag.quadratic_drag_per_m = 0.019;
+  estimation::AttitudeEstimator estimator(config);
+  estimator.reset(Eigen::Quaterniond::Identity());
+  estimator.setExpectedThrust(5.26);  // hover: in flight
+  std::uint64_t k = 0;
+  const auto step = [&] {
+    estimation::ImuSample sample = in[k & (kInputs - 1)];
+    sample.time_ns = static_cast<std::int64_t>(++k) * kPeriodNs;
+    return estimator.update(sample, false).drag_aided;
+  };
+  bool aided = true;
+  for (int i = 0; i < 100; ++i) {
+    aided = step();  // past the first sample, which only sets the time reference
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(aided = step() && aided);
+  }
+  if (!aided) {
+    state.SkipWithError("the drag model was not the path timed");
+  }
+}
+BENCHMARK(estimatorStepDragAided);
+
 void detectorStep(benchmark::State& state) {
   const auto& in = inputs();
   estimation::CollisionDetector detector;
