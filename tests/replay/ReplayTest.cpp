@@ -176,7 +176,15 @@ TEST(Replay, AChangedCollisionThresholdIsReportedAtTheImpact) {
   const std::size_t impact =
       firstCycleWhere(f.cycles, [](const CycleRecord& r) { return r.collision_active; });
   ASSERT_LT(impact, f.cycles.size());
-  EXPECT_EQ(result.differences.front().first_cycle, f.cycles[impact].cycle) << describe(result);
+  // Within the impact's collision event: its first samples clip the accelerometer, which is a
+  // collision at any threshold, so the threshold shows once the detector would have let go.
+  std::size_t event_end = impact;
+  while (event_end + 1 < f.cycles.size() && f.cycles[event_end + 1].collision_active) {
+    ++event_end;
+  }
+  const std::uint64_t first = result.differences.front().first_cycle;
+  EXPECT_GE(first, f.cycles[impact].cycle) << describe(result);
+  EXPECT_LE(first, f.cycles[event_end].cycle) << describe(result);
 }
 
 TEST(Replay, AGapStopsTheReplayAndSaysWhere) {
