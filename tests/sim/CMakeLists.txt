@@ -47,3 +47,9 @@ add_test(NAME qrecover_sim_says_the_wall_was_never_touched
           $<TARGET_FILE:qrecover-sim> --after 0.5 ${CMAKE_CURRENT_SOURCE_DIR}/data/wall_out_of_reach.toml)
 set_tests_properties(qrecover_sim_times_a_free_release qrecover_sim_says_the_wall_was_never_touched
   PROPERTIES LABELS unit)
+
+# The attitude estimate under a sustained tilt of the thrust (rotor drag), in closed loop.
+qrecover_add_gtest(sustained_thrust_tilt_test
+  SOURCES SustainedThrustTiltTest.cpp
+  LIBS qrecover_sim
+  LABELS unit)
