@@ -122,6 +122,10 @@ struct Recovery {
   double descent_gain;           // [1/s]
   double attitude_gain;          // [1/s] roll and pitch
   double rate_limit_deg_s;       // [deg/s] roll and pitch
+  // [deg/s] a collision whose roll and pitch rates stay below this keeps the thrust
+  double no_rotation_rate_deg_s;
+  // [1/s] roll and pitch rate gain while recovering
+  double rate_gain;
 
   bool operator==(const Recovery&) const = default;
 };

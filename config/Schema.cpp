@@ -223,12 +223,22 @@ const std::vector<KeySpec>& schema() {
       {"recovery", "descent_gain", "1/s", FloatRange{0.0, 20.0}, floatValue(8.0),
        "RECOVERY adds m x this x the descent speed to the hover thrust, to stop the fall.",
        bind<&Config::recovery, &Recovery::descent_gain>()},
-      {"recovery", "attitude_gain", "1/s", FloatRange{0.1, 50.0}, floatValue(8.0),
-       "Attitude gain k of roll and pitch while recovering.",
+      {"recovery", "attitude_gain", "1/s", FloatRange{0.1, 50.0}, floatValue(16.0),
+       "Attitude gain k of roll and pitch while recovering (16 with rate_gain 40: a flip from "
+       "180 deg in 0.26 s, k/k_r = 0.4 as with 8 and 20).",
        bind<&Config::recovery, &Recovery::attitude_gain>()},
       {"recovery", "rate_limit_deg_s", "deg/s", FloatRange{10.0, 2000.0}, floatValue(1000.0),
        "Roll and pitch rate limit while recovering (above normal flight's).",
        bind<&Config::recovery, &Recovery::rate_limit_deg_s>()},
+      {"recovery", "no_rotation_rate_deg_s", "deg/s", FloatRange{5.0, 500.0}, floatValue(60.0),
+       "A collision whose roll and pitch rates stay below this keeps the motors' thrust and "
+       "skips IDLING: a hit at the CG's height pushes without turning, and a cut only drops the "
+       "vehicle (60: 4x the target set's 15 deg/s, below a 0.5 m/s hit's 200 deg/s).",
+       bind<&Config::recovery, &Recovery::no_rotation_rate_deg_s>()},
+      {"recovery", "rate_gain", "1/s", FloatRange{0.1, 200.0}, floatValue(40.0),
+       "Rate gain k_r of roll and pitch while recovering (40: k_r x 25 ms motor lag = 1, damping "
+       "0.5; the rate error must fall from 1000 to 15 deg/s within a 0.3 s flip).",
+       bind<&Config::recovery, &Recovery::rate_gain>()},
 
       // [reachability]
       {"reachability", "guard_table", "", StringRule{1, 255}, stringValue("guard_recovery.qrt"),
@@ -240,11 +250,11 @@ const std::vector<KeySpec>& schema() {
       {"reachability", "tilt_nodes", "", IntegerRange{36, 720}, integerValue(180),
        "Grid nodes over the full turn of tilt (periodic, -180 to 180 deg).",
        bind<&Config::reachability, &Reachability::tilt_nodes>()},
-      {"reachability", "rate_nodes", "", IntegerRange{21, 1001}, integerValue(241),
+      {"reachability", "rate_nodes", "", IntegerRange{21, 1001}, integerValue(481),
        "Grid nodes of the body-rate axis, from -rate_max_deg_s to rate_max_deg_s.",
        bind<&Config::reachability, &Reachability::rate_nodes>()},
-      {"reachability", "rate_max_deg_s", "deg/s", FloatRange{100.0, 3000.0}, floatValue(1000.0),
-       "Edge of the grid's rate axis; a faster state counts as outside the set.",
+      {"reachability", "rate_max_deg_s", "deg/s", FloatRange{100.0, 3000.0}, floatValue(2000.0),
+       "Edge of the grid's rate axis (4 m/s hits reach 1879 deg/s); beyond it IDLING ends at once.",
        bind<&Config::reachability, &Reachability::rate_max_deg_s>()},
       {"reachability", "torque_error", "", FloatRange{0.0, 0.9}, floatValue(0.3),
        "Disturbance: relative error of the delivered torque (thrust map, inertia, motor lag).",

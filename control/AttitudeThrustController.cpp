@@ -33,10 +33,13 @@ AttitudeThrustConfig defaultAttitudeThrustConfig() {
   config.normal.rate_limit_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * kDegToRad;
   config.normal.allow_collective_increase = true;
   config.normal.cut_collective_when_inverted = false;
-  // RECOVERY: faster attitude loop and 1000 deg/s roll/pitch, so a 180 deg error is taken at
-  // about 2 k = 16 rad/s (920 deg/s) instead of crawling at 220 deg/s; the collective rises for
-  // torque room (at the idle floor there is none otherwise) and is cut while inverted.
-  config.recovery.attitude_gain_1_s = Eigen::Vector3d(8.0, 8.0, 2.8);
+  // RECOVERY: faster attitude loop and 1000 deg/s roll/pitch, so a 180 deg error is taken at the
+  // 1000 deg/s limit (2 k = 32 rad/s) instead of crawling at 220 deg/s; the collective rises for
+  // torque room (at the idle floor there is none otherwise) and is cut while inverted. Roll and
+  // pitch rate gain 40 (k / k_r = 0.4 as with 8 and 20): the rate error has to fall from the
+  // limit to the target's 15 deg/s within a 0.3 s flip, as exp(-k_r t) at best.
+  config.recovery.attitude_gain_1_s = Eigen::Vector3d(16.0, 16.0, 2.8);
+  config.recovery.rate_gain_1_s = Eigen::Vector3d(40.0, 40.0, 10.0);
   // Level first, heading never: the recovery target set constrains tilt and roll/pitch rates
   // only, and turning back to a heading after an impact spun the vehicle would add up to 180 deg
   // of yaw (with little yaw authority near the idle floor). The yaw rate is only damped to zero;

@@ -20,6 +20,7 @@ enum class ModeCause : std::uint8_t {
   kTargetReached,      ///< RECOVERY -> NORMAL: in the target set for the dwell
   kReset,              ///< back to NORMAL because the vehicle was (re)armed
   kResumed,            ///< RECOVERY straight away: a restarted daemon took over in flight
+  kBeyondGrid,         ///< IDLING -> RECOVERY: contact over, a rate beyond the guard's grid
 };
 
 const char* toString(FlightMode mode) noexcept;

@@ -48,6 +48,8 @@ const char* toString(ModeCause cause) noexcept {
       return "reset";
     case ModeCause::kResumed:
       return "resumed";
+    case ModeCause::kBeyondGrid:
+      return "beyond_grid";
   }
   return "?";
 }
@@ -97,6 +99,9 @@ ModeTransition FlightModes::enter(FlightMode to, ModeCause cause, std::int64_t n
   mode_ = to;
   entered_ns_ = now_ns;
   in_target_since_ns_ = -1;
+  if (to == FlightMode::kCollision) {
+    rotated_ = false;
+  }
   return transition;
 }
 
@@ -116,25 +121,10 @@ ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
         return enter(FlightMode::kCollision, ModeCause::kCollisionDetected, now);
       }
       break;
-    case FlightMode::kCollision: {
-      const bool ended = !in.contact_active;
-      if (ended || in_mode_s >= config_.collision_max_s) {
-        const ModeCause cause = ended ? ModeCause::kContactEnded : ModeCause::kCollisionTimeout;
-        // A weak collision goes straight to RECOVERY (paper §3.3: "the second mode does not
-        // appear").
-        return enter(in.strong_collision ? FlightMode::kIdling : FlightMode::kRecovery, cause, now);
-      }
-      break;
-    }
+    case FlightMode::kCollision:
+      return stepCollision(in, in_mode_s);
     case FlightMode::kIdling:
-      guard_value_ = guard_.value(in.state);
-      if (!in.contact_active && guard_value_ <= 0.0) {
-        return enter(FlightMode::kRecovery, ModeCause::kGuardHolds, now);
-      }
-      if (in_mode_s >= config_.idling_timeout_s) {
-        return enter(FlightMode::kRecovery, ModeCause::kIdlingTimeout, now);
-      }
-      break;
+      return stepIdling(in, in_mode_s);
     case FlightMode::kRecovery:
       if (in.collision_detected) {
         return enter(FlightMode::kCollision, ModeCause::kCollisionDetected, now);
@@ -150,6 +140,34 @@ ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
         in_target_since_ns_ = -1;
       }
       break;
+  }
+  return ModeTransition{.from = mode_, .to = mode_, .cause = ModeCause::kNone};
+}
+
+ModeTransition FlightModes::stepCollision(const FlightModeInputs& in, double in_mode_s) noexcept {
+  rotated_ = rotated_ || in.state.rate_rad_s.cwiseAbs().maxCoeff() > config_.no_rotation_rate_rad_s;
+  const bool ended = !in.contact_active;
+  if (ended || in_mode_s >= config_.collision_max_s) {
+    const ModeCause cause = ended ? ModeCause::kContactEnded : ModeCause::kCollisionTimeout;
+    // A weak collision goes straight to RECOVERY (paper §3.3: "the second mode does not
+    // appear"), and so does a strong one that did not rotate the vehicle: IDLING exists to let a
+    // tumble pass, and without one it only costs height.
+    const bool idle = in.strong_collision && rotated_;
+    return enter(idle ? FlightMode::kIdling : FlightMode::kRecovery, cause, in.now_ns);
+  }
+  return ModeTransition{.from = mode_, .to = mode_, .cause = ModeCause::kNone};
+}
+
+ModeTransition FlightModes::stepIdling(const FlightModeInputs& in, double in_mode_s) noexcept {
+  guard_value_ = guard_.value(in.state);
+  if (!in.contact_active && guard_value_ <= 0.0) {
+    return enter(FlightMode::kRecovery, ModeCause::kGuardHolds, in.now_ns);
+  }
+  if (!in.contact_active && !guard_.covers(in.state)) {
+    return enter(FlightMode::kRecovery, ModeCause::kBeyondGrid, in.now_ns);
+  }
+  if (in_mode_s >= config_.idling_timeout_s) {
+    return enter(FlightMode::kRecovery, ModeCause::kIdlingTimeout, in.now_ns);
   }
   return ModeTransition{.from = mode_, .to = mode_, .cause = ModeCause::kNone};
 }

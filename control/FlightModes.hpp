@@ -5,9 +5,10 @@
 // sits above it: these modes exist only while ARMED.
 //
 //   NORMAL ----collision detected----------------------------------------------> COLLISION
-//   COLLISION --contact ended (or collision_max_s), weak collision-------------> RECOVERY
-//   COLLISION --contact ended (or collision_max_s), strong collision-----------> IDLING
+//   COLLISION --contact ended (or collision_max_s), weak or no rotation--------> RECOVERY
+//   COLLISION --contact ended (or collision_max_s), strong and rotating--------> IDLING
 //   IDLING ----contact ended and the reachability guard holds------------------> RECOVERY
+//   IDLING ----contact ended and the state beyond the guard's grid-------------> RECOVERY
 //   IDLING ----idling_timeout_s------------------------------------------------> RECOVERY
 //   RECOVERY --inside the recovery target set for target_dwell_s, descent stopped--> NORMAL
 //   RECOVERY --collision detected (a second impact)---------------------------> COLLISION
@@ -16,14 +17,23 @@
 // Entry actions (what the loop's controller does in each mode):
 //   NORMAL     track the operator's attitude-and-thrust setpoint (normal limits)
 //   COLLISION  the controller's output off; every motor held at the idle floor, never stopped (a
-//              stopped sensorless motor needs about 0.1 s to restart)
+//              stopped sensorless motor needs about 0.1 s to restart); while the hit has not
+//              rotated the vehicle (roll and pitch rates below no_rotation_rate_rad_s since the
+//              detection) the motors keep the command they had instead (holdsThrust()): a hit
+//              at the CG's height pushes the vehicle back without turning it, and cutting the
+//              thrust then only drops it (paper §3.3: "in most crash situations the second mode
+//              does not appear")
 //   IDLING     every motor at the idling throttle while the vehicle rotates freely
 //   RECOVERY   the recovery controller drives the attitude to level (recovery limits), the yaw
 //              held where it was at the collision
 //
 // The IDLING -> RECOVERY guard is a reachable-set test behind ReachabilityGuard: in the loop, the
 // recovery capture set computed offline (control/GuardTable.hpp, docs/REACHABILITY.md); without a
-// table (the baseline) NoGuard, which never holds, so IDLING ends on its timeout.
+// table (the baseline) NoGuard, which never holds, so IDLING ends on its timeout. A state the
+// guard does not cover (a rate beyond the table's grid: covers() false) ends IDLING at once: the
+// coast keeps the rate (|omega'| <= the disturbance, about 0.3 rad/s over the timeout), so waiting
+// cannot bring the state onto the grid and only adds rotation; the recovery controller, globally
+// stable, brakes it from the first cycle (docs/REACHABILITY.md, "Beyond the grid").
 //
 // Pure: no clock (time in the inputs), no I/O, no allocation.
 #include <Eigen/Core>
@@ -57,6 +67,8 @@ class ReachabilityGuard {
   virtual ~ReachabilityGuard() = default;
   [[nodiscard]] virtual double value(const GuardState& state) const noexcept = 0;
   [[nodiscard]] bool inside(const GuardState& state) const noexcept { return value(state) <= 0.0; }
+  /// Whether value() knows the state at all (a table: the rates lie on its grid).
+  [[nodiscard]] virtual bool covers(const GuardState& /*state*/) const noexcept { return true; }
 
  protected:
   ReachabilityGuard() = default;
@@ -108,6 +120,9 @@ struct FlightModesConfig {
   /// attitude's; a vehicle that is level but still falls at the speed the tumble gave it has not
   /// recovered (normal flight would carry it into the ground).
   double max_descent_m_s = 0.5;
+  /// A collision whose roll and pitch rates stay below this [rad/s] has not rotated the vehicle:
+  /// COLLISION keeps the motors' thrust and goes on to RECOVERY, never IDLING, however strong.
+  double no_rotation_rate_rad_s = 60.0 * 3.14159265358979323846 / 180.0;
 };
 
 /// What the automaton sees each cycle.
@@ -154,10 +169,17 @@ class FlightModes {
   [[nodiscard]] bool accelerometerUntrusted() const noexcept {
     return mode_ != FlightMode::kNormal;
   }
+  /// In COLLISION: the hit has not rotated the vehicle yet, so the motors keep their command
+  /// instead of dropping to the idle floor.
+  [[nodiscard]] bool holdsThrust() const noexcept {
+    return mode_ == FlightMode::kCollision && !rotated_;
+  }
 
  private:
   ModeTransition enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept;
   [[nodiscard]] bool inTargetSet(const FlightModeInputs& in) const noexcept;
+  ModeTransition stepCollision(const FlightModeInputs& in, double in_mode_s) noexcept;
+  ModeTransition stepIdling(const FlightModeInputs& in, double in_mode_s) noexcept;
 
   FlightModesConfig config_;
   const ReachabilityGuard& guard_;
@@ -165,6 +187,7 @@ class FlightModes {
   std::int64_t entered_ns_ = 0;
   std::int64_t in_target_since_ns_ = -1;
   double guard_value_ = 0.0;
+  bool rotated_ = false;  ///< since the detection, a roll or pitch rate passed no_rotation_rate
 };
 
 }  // namespace qrecover::control

@@ -215,4 +215,9 @@ double GuardTable::value(const GuardState& state) const noexcept {
                   axisValue(state.tilt_rad.y(), state.rate_rad_s.y()));
 }
 
+bool GuardTable::covers(const GuardState& state) const noexcept {
+  const auto on_grid = [this](double rate) { return rate >= rate_min_ && rate <= rate_max_; };
+  return on_grid(state.rate_rad_s.x()) && on_grid(state.rate_rad_s.y());
+}
+
 }  // namespace qrecover::control

@@ -7,7 +7,8 @@
 // horizontal body axis (control::tiltCoordinates), periodic over [-pi, pi); omega, the body rate
 // about that axis [rad/s]. One table serves roll and pitch (qrecover-reach refuses a config whose
 // two axes differ); the guard's value is the larger of the two axes' values, so it holds only
-// where both axes are inside their capture sets. A rate outside the grid is outside the set.
+// where both axes are inside their capture sets. A rate outside the grid is outside the set, and
+// covers() says so: FlightModes then ends IDLING at once (FlightModes.hpp).
 //
 // Pure: parse() takes the file's bytes (the daemon reads the file, daemon/core/RecoveryGuard),
 // no I/O, no clock.
@@ -45,6 +46,8 @@ class GuardTable final : public ReachabilityGuard {
 
   /// max over roll and pitch of axisValue(tilt, rate): <= 0 inside.
   [[nodiscard]] double value(const GuardState& state) const noexcept override;
+  /// Both axes' rates lie on the grid (beyond it the value is kOutsideGrid and says nothing).
+  [[nodiscard]] bool covers(const GuardState& state) const noexcept override;
   /// V at (tilt [rad], rate [rad/s]) by bilinear interpolation; kOutsideGrid beyond the rate axis.
   [[nodiscard]] double axisValue(double tilt_rad, double rate_rad_s) const noexcept;
 

@@ -76,6 +76,8 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
     c.recovery.attitude_gain_1_s.y() = r.attitude_gain;
     c.recovery.rate_limit_rad_s.x() = r.rate_limit_deg_s * kDegToRad;
     c.recovery.rate_limit_rad_s.y() = r.rate_limit_deg_s * kDegToRad;
+    c.recovery.rate_gain_1_s.x() = r.rate_gain;
+    c.recovery.rate_gain_1_s.y() = r.rate_gain;
   } else {
     c.recovery = c.normal;
   }
@@ -87,6 +89,7 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   core.modes.target_rate_rad_s = config.recovery.target_rate_deg_s * kDegToRad;
   core.modes.target_dwell_s = config.recovery.target_dwell_s;
   core.modes.max_descent_m_s = config.recovery.max_descent_m_s;
+  core.modes.no_rotation_rate_rad_s = config.recovery.no_rotation_rate_deg_s * kDegToRad;
   core.descent_gain_1_s = config.recovery.descent_gain;
   core.idling_command = static_cast<std::int16_t>(
       std::lround(config.recovery.idling_throttle * double{dronecan::RawCommand::kCommandMax}));
@@ -463,7 +466,9 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
         }
         break;
       case control::FlightMode::kCollision:
-        allMotors(config_.idle_command);
+        if (!modes_.holdsThrust()) {
+          allMotors(config_.idle_command);  // else the motors keep last cycle's command
+        }
         break;
       case control::FlightMode::kIdling:
         allMotors(config_.idling_command);

@@ -17,7 +17,9 @@ constexpr std::int64_t kMs = 1'000'000;
 class FixedGuard final : public ReachabilityGuard {
  public:
   double value(const GuardState& /*state*/) const noexcept override { return value_; }
+  bool covers(const GuardState& /*state*/) const noexcept override { return covers_; }
   double value_ = 1.0;
+  bool covers_ = true;
 };
 
 GuardState level() {
@@ -125,7 +127,7 @@ TEST(FlightModes, AStrongCollisionIdlesUntilTheGuardHoldsAndContactEnded) {
 TEST(FlightModes, IdlingTimesOutIntoRecovery) {
   Rig r;
   r.step(true, true, true, level());
-  r.step(false, false, true, level());
+  r.step(false, false, true, rolled(10, 300));
   ASSERT_EQ(r.modes.mode(), FlightMode::kIdling);
   int cycles = 0;
   ModeTransition t;
@@ -135,6 +137,48 @@ TEST(FlightModes, IdlingTimesOutIntoRecovery) {
   }
   EXPECT_EQ(t.cause, ModeCause::kIdlingTimeout);
   EXPECT_EQ(cycles, 150);  // idling_timeout_s = 0.15 at 1 kHz
+}
+
+TEST(FlightModes, AStateBeyondTheGuardsGridEndsIdlingOnceContactEnded) {
+  Rig r;
+  r.step(true, true, true, level());
+  r.step(false, false, true, rolled(20, 1100));
+  ASSERT_EQ(r.modes.mode(), FlightMode::kIdling);
+  r.guard.covers_ = false;  // the rate is off the table: its value says nothing
+  EXPECT_EQ(r.step(false, true, true, rolled(40, 1100)).cause, ModeCause::kNone)
+      << "still in contact";
+  const ModeTransition go = r.step(false, false, true, rolled(45, 1100));
+  EXPECT_EQ(go.to, FlightMode::kRecovery);
+  EXPECT_EQ(go.cause, ModeCause::kBeyondGrid);
+  EXPECT_STREQ(toString(go.cause), "beyond_grid");
+}
+
+TEST(FlightModes, AStrongHitThatDoesNotRotateKeepsTheThrustAndSkipsIdling) {
+  Rig r;
+  r.step(true, true, true, level());
+  EXPECT_TRUE(r.modes.holdsThrust());
+  r.step(false, true, true, rolled(0.5, 40));  // below no_rotation_rate (60 deg/s)
+  EXPECT_TRUE(r.modes.holdsThrust());
+  const ModeTransition ended = r.step(false, false, true, rolled(1, 30));
+  EXPECT_EQ(ended.to, FlightMode::kRecovery) << "strong, but it did not turn the vehicle";
+  EXPECT_EQ(ended.cause, ModeCause::kContactEnded);
+  EXPECT_FALSE(r.modes.holdsThrust());
+}
+
+TEST(FlightModes, ARotationDuringContactCutsTheThrustForGoodAndIdles) {
+  Rig r;
+  r.step(true, true, true, level());
+  r.step(false, true, true, rolled(2, 250));
+  EXPECT_FALSE(r.modes.holdsThrust());
+  r.step(false, true, true, rolled(3, 10));  // latched: the rate passing once is a rotation
+  EXPECT_FALSE(r.modes.holdsThrust());
+  EXPECT_EQ(r.step(false, false, true, rolled(3, 10)).to, FlightMode::kIdling);
+  // A second impact starts a new judgement.
+  r.guard.value_ = -1.0;
+  r.step(false, false, true, level());
+  ASSERT_EQ(r.modes.mode(), FlightMode::kRecovery);
+  r.step(true, true, true, level());
+  EXPECT_TRUE(r.modes.holdsThrust());
 }
 
 TEST(FlightModes, ContactThatGoesOnEndsCollisionAfterItsLimit) {

@@ -53,7 +53,7 @@ TEST(RecoveryGuard, RefusesATableForOtherGainsOrAnotherAirframe) {
   RecoveryGuardLoad load = loadRecoveryGuard(config, QRECOVER_SHIPPED_CONFIG);
   EXPECT_FALSE(load.table);
   EXPECT_NE(load.error.find("guard_recovery.qrt"), std::string::npos) << load.error;
-  EXPECT_NE(load.error.find("recovery.attitude_gain = 8"), std::string::npos) << load.error;
+  EXPECT_NE(load.error.find("recovery.attitude_gain = 16"), std::string::npos) << load.error;
   EXPECT_NE(load.error.find("recovery.attitude_gain = 9"), std::string::npos) << load.error;
 
   config = shipped();
@@ -62,6 +62,17 @@ TEST(RecoveryGuard, RefusesATableForOtherGainsOrAnotherAirframe) {
   EXPECT_FALSE(load.table);
   EXPECT_NE(load.error.find("airframe.inertia_kg_m2[1] = 0.0024"), std::string::npos) << load.error;
   EXPECT_NE(load.error.find("airframe.inertia_kg_m2[1] = 0.0026"), std::string::npos) << load.error;
+
+  // The recovery rate gain enters the set; normal flight's does not.
+  config = shipped();
+  config.recovery.rate_gain = 30.0;
+  load = loadRecoveryGuard(config, QRECOVER_SHIPPED_CONFIG);
+  EXPECT_FALSE(load.table);
+  EXPECT_NE(load.error.find("recovery.rate_gain = 40"), std::string::npos) << load.error;
+  config = shipped();
+  config.control.rate_gain[0] = 25.0;
+  load = loadRecoveryGuard(config, QRECOVER_SHIPPED_CONFIG);
+  EXPECT_TRUE(load.table) << load.error;
 }
 
 TEST(RecoveryGuard, RefusesACorruptedOrMissingTable) {

@@ -35,3 +35,9 @@ qrecover_add_gtest(fault_scenarios_test
   LABELS unit)
 target_compile_definitions(fault_scenarios_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+
+# Hits beyond the paper's: at the CG's height, head-on at 4 m/s, below the CG.
+qrecover_add_gtest(hard_hits_test
+  SOURCES HardHitsTest.cpp
+  LIBS qrecover_montecarlo
+  LABELS unit)

@@ -16,11 +16,15 @@
 // premise, never easier.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 
 #include "config/Config.hpp"
+#include "config/ConfigLoader.hpp"
 #include "config/ShippedConfigFile.hpp"
 #include "control/FlightModes.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
@@ -63,13 +67,15 @@ plant::Scenario startingAt(int axis, double tilt_rad, double rate_rad_s, double 
 
 // `inertia_factor`: the plant's inertia over the airframe's, which the set (and the controller)
 // assume; 1 for the real vehicle.
+// config_file: where `base` came from (its folder holds a relative guard table).
 Flight fly(const config::Config& base, int axis, double tilt_rad, double rate_rad_s, double yaw_rad,
-           double horizon_s, double inertia_factor = 1.0) {
+           double horizon_s, double inertia_factor = 1.0,
+           const std::filesystem::path& config_file = config::shippedConfigFile()) {
   plant::Scenario scenario = startingAt(axis, tilt_rad, rate_rad_s, yaw_rad);
   scenario.physics.mass.inertia_kg_m2 *= inertia_factor;
   const config::Config config = calibratedFor(base, scenario);
   Flight flight;
-  ClosedLoopSim sim(config, scenario, {}, kHoldS);
+  ClosedLoopSim sim(config, scenario, {}, kHoldS, ClosedLoopSim::kDefaultStartNs, config_file);
   const std::int64_t period_ns = 1'000'000'000 / config.loop.rate_hz;
   const std::int64_t release_ns = sim.nowNs() + static_cast<std::int64_t>(kHoldS * 1e9);
   while (sim.nowNs() + period_ns < release_ns) {
@@ -171,22 +177,24 @@ TEST(GuardFalsification, StatesInsideTheCaptureSetReachTheTargetThroughTheLoopCo
   EXPECT_LT(worst_estimate_error_deg, 2.0);
 }
 
-// The converse, so that the check above can fail: a state well outside the set (upside down and
-// turning away from level) is not captured within 0.3 s by the same loop core.
+// The converse, so that the check above can fail: a state well outside the set (tilted 120 deg
+// and turning away from level at 1500 deg/s) is not captured within 0.2 s by the same loop core.
+// The set is conservative (its adversarial 30 % torque error): the real vehicle reaches the target
+// from this state in 0.32 s, and from every state outside the set that was probed within 0.33 s.
 TEST(GuardFalsification, AStateFarOutsideTheSetIsNotCaptured) {
   const config::Config config = falsificationConfig();
   const daemon::RecoveryGuardLoad guard =
       daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
   ASSERT_TRUE(guard.table) << guard.error;
-  const double th = 150.0 * kDeg;
-  const double w = 900.0 * kDeg;  // away from level
+  const double th = 120.0 * kDeg;
+  const double w = 1500.0 * kDeg;  // away from level
   ASSERT_GT(guard.table->axisValue(th, w), 0.0);
-  const Flight f = fly(config, 0, th, w, 0.0, 0.3);
+  const Flight f = fly(config, 0, th, w, 0.0, 0.2);
   EXPECT_TRUE(f.resumed_in_recovery);
   EXPECT_FALSE(f.reached);
 }
 
-// And a vehicle far weaker than the set assumes (three times the inertia: a third of the angular
+// And a vehicle far weaker than the set assumes (four times the inertia: a quarter of the angular
 // acceleration, far beyond the set's 30 % torque error) misses the target from some states inside
 // the set: the falsification flights see the difference between a true and a false set.
 TEST(GuardFalsification, AVehicleFarWeakerThanTheSetAssumesMissesFromSomeStatesInsideIt) {
@@ -206,13 +214,47 @@ TEST(GuardFalsification, AVehicleFarWeakerThanTheSetAssumesMissesFromSomeStatesI
     if (guard.table->axisValue(th, w) > 0.0) {
       continue;
     }
-    const Flight f = fly(config, flown % 2, th, w, 0.0, config.reachability.horizon_s, 3.0);
+    const Flight f = fly(config, flown % 2, th, w, 0.0, config.reachability.horizon_s, 4.0);
     ++flown;
     missed += f.reached ? 0 : 1;
   }
-  std::printf("three times the inertia: %d of %d states inside the set missed the target\n", missed,
+  std::printf("four times the inertia: %d of %d states inside the set missed the target\n", missed,
               flown);
   EXPECT_GT(missed, 0);
+}
+
+// The flip: released upside down at rest, about roll and about pitch and at other headings, the
+// recovery controller reaches the target set in at most 0.30 s (the time-optimal bound of this
+// airframe is about 0.13 s plus the 25 ms motor lag; docs/REACHABILITY.md, "The flip").
+TEST(Flip, From180DegreesInvertedAtRestTheTargetSetInAtMost0p30s) {
+  const config::Config config = falsificationConfig();
+  double slowest_s = 0.0;
+  for (const int axis : {0, 1}) {
+    for (const double yaw_deg : {0.0, 40.0}) {
+      const Flight f = fly(config, axis, kPi, 0.0, yaw_deg * kDeg, 1.0);
+      ASSERT_TRUE(f.resumed_in_recovery);
+      EXPECT_TRUE(f.reached) << "axis " << axis << ", yaw " << yaw_deg << " deg";
+      EXPECT_LE(f.time_s, 0.30) << "axis " << axis << ", yaw " << yaw_deg << " deg";
+      slowest_s = std::max(slowest_s, f.time_s);
+    }
+  }
+  std::printf("180 deg inverted at rest to the target set: slowest %.3f s\n", slowest_s);
+}
+
+// A measurement, not a check: the flip time from 180, 150 and 90 deg at rest for the config in
+// $QRECOVER_FLIP_CONFIG (its guard table next to it). Run with --gtest_also_run_disabled_tests.
+TEST(Flip, DISABLED_TimesForTheConfigInTheEnvironment) {
+  const char* path = std::getenv("QRECOVER_FLIP_CONFIG");
+  ASSERT_NE(path, nullptr);
+  const config::LoadResult load = config::loadFile(path);
+  ASSERT_TRUE(load.ok());
+  config::Config config = *load.config;
+  config.command.setpoint_timeout_ms = 5000;
+  for (const double tilt_deg : {180.0, 150.0, 90.0}) {
+    const Flight f = fly(config, 0, tilt_deg * kDeg, 0.0, 0.0, 1.0, 1.0, path);
+    std::printf("%s: from %.0f deg at rest: %s in %.3f s\n", path, tilt_deg,
+                f.reached ? "reached" : "NOT reached", f.time_s);
+  }
 }
 
 }  // namespace
