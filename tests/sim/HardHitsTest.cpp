@@ -46,6 +46,8 @@ ExperimentResult fly(const Hit& hit, bool recovery) {
       const control::GuardState g = control::tiltCoordinates(s.q_world_from_body, s.rate_rad_s);
       const std::array<double, 4> c = quad.motorCommands();
       const Eigen::Vector3d f = quad.contactForceWorldN();
+      const Eigen::Vector3d thrust_dir = s.q_world_from_body * Eigen::Vector3d(0.0, 0.0, -1.0);
+      std::printf("thrust_x %.2f ", thrust_dir.x());
       std::printf(
           "trace %.3f x %.3f z %.3f vx %.2f vz %.2f tilt %.1f %.1f rate %.0f %.0f cmd %.2f "
           "%.2f %.2f %.2f contact %.1f %.1f %.1f\n",
@@ -100,6 +102,23 @@ TEST(HardHits, AFourMetrePerSecondHeadOnHitIsDecidedWithoutTheIdlingTimeout) {
     EXPECT_FALSE(endedOn(r, control::ModeCause::kIdlingTimeout)) << speed << " m/s";
     EXPECT_TRUE(r.recovered) << speed << " m/s";
     EXPECT_FALSE(r.crashed) << speed << " m/s";
+  }
+}
+
+// Below the CG the wall trips the vehicle toward itself (docs/REACHABILITY.md, "Hits below the
+// CG"). Where the tilt toward the wall stays below about 50 deg (a corner hit, a slower one, a
+// lower lever arm, an oblique one) the strategy levels it off the wall; beyond that the wall's
+// normal force pins the tilt against any differential thrust, which no controller can change.
+TEST(HardHits, BelowTheCgTheStrategyLevelsWhereTheWallDoesNotPinTheTilt) {
+  for (const Hit& hit :
+       {Hit{.speed_m_s = 2.0, .hit_z_m = 0.02},
+        Hit{.speed_m_s = 2.0, .hit_z_m = 0.04, .yaw_deg = 45.0},
+        Hit{.speed_m_s = 1.0, .hit_z_m = 0.04},
+        Hit{.speed_m_s = 2.0, .incidence_deg = 30.0, .hit_z_m = 0.04, .yaw_deg = 60.0}}) {
+    const ExperimentResult r = fly(hit, true);
+    ASSERT_TRUE(r.impact);
+    EXPECT_TRUE(r.recovered) << hit.speed_m_s << " m/s, " << hit.hit_z_m << " m, " << hit.yaw_deg;
+    EXPECT_FALSE(r.crashed) << hit.speed_m_s << " m/s, " << hit.hit_z_m << " m, " << hit.yaw_deg;
   }
 }
 
