@@ -19,7 +19,7 @@ add_test(NAME qrecoverd_rejects_unknown_arguments
 # reads only a regular file: a FIFO or a device never blocks it.
 set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_test(NAME qrecoverd_check_config_rejects_a_mismatched_guard_table
-  COMMAND ${expect} 1 "guard_mismatch.toml: reachability.guard_table = .*computed for recovery.attitude_gain = 8, the running config has recovery.attitude_gain = 9"
+  COMMAND ${expect} 1 "guard_mismatch.toml: reachability.guard_table = .*computed for recovery.attitude_gain = 16, the running config has recovery.attitude_gain = 9"
           ${qrecoverd} --check-config ${data}/guard_mismatch.toml)
 add_test(NAME qrecoverd_check_config_rejects_a_missing_guard_table
   COMMAND ${expect} 1 "guard table .*no_such_table.qrt: cannot open: No such file or directory"
