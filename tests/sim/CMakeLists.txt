@@ -41,3 +41,14 @@ qrecover_add_gtest(hard_hits_test
   SOURCES HardHitsTest.cpp
   LIBS qrecover_montecarlo
   LABELS unit)
+
+# The measurements behind docs/REACHABILITY.md (the 4 m/s rate sweep, one hit or one flip from the
+# environment): the same sources with their probes, built on request only, never run by ctest.
+foreach(probe hard_hits guard_falsification)
+  add_executable(${probe}_probe EXCLUDE_FROM_ALL)
+  qrecover_target_defaults(${probe}_probe)
+  target_compile_definitions(${probe}_probe PRIVATE QRECOVER_PROBES)
+  target_link_libraries(${probe}_probe PRIVATE qrecover_montecarlo GTest::gtest GTest::gtest_main)
+endforeach()
+target_sources(hard_hits_probe PRIVATE HardHitsTest.cpp)
+target_sources(guard_falsification_probe PRIVATE GuardFalsificationTest.cpp)

@@ -241,9 +241,11 @@ TEST(Flip, From180DegreesInvertedAtRestTheTargetSetInAtMost0p30s) {
   std::printf("180 deg inverted at rest to the target set: slowest %.3f s\n", slowest_s);
 }
 
+#ifdef QRECOVER_PROBES
 // A measurement, not a check: the flip time from 180, 150 and 90 deg at rest for the config in
-// $QRECOVER_FLIP_CONFIG (its guard table next to it). Run with --gtest_also_run_disabled_tests.
-TEST(Flip, DISABLED_TimesForTheConfigInTheEnvironment) {
+// $QRECOVER_FLIP_CONFIG (its guard table next to it). Only in the guard_falsification_probe binary,
+// not a ctest test.
+TEST(FlipProbe, TimesForTheConfigInTheEnvironment) {
   const char* path = std::getenv("QRECOVER_FLIP_CONFIG");
   ASSERT_NE(path, nullptr);
   const config::LoadResult load = config::loadFile(path);
@@ -256,6 +258,8 @@ TEST(Flip, DISABLED_TimesForTheConfigInTheEnvironment) {
                 f.reached ? "reached" : "NOT reached", f.time_s);
   }
 }
+
+#endif  // QRECOVER_PROBES
 
 }  // namespace
 }  // namespace qrecover::sim

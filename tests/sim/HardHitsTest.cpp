@@ -122,9 +122,14 @@ TEST(HardHits, BelowTheCgTheStrategyLevelsWhereTheWallDoesNotPinTheTilt) {
   }
 }
 
+// Measurements, not checks: compiled only into hard_hits_probe (tests/sim/CMakeLists.txt, not a
+// ctest test), e.g. `cmake --build build --target hard_hits_probe &&
+// build/tests/sim/hard_hits_probe --gtest_filter='HardHitsProbe.*'`.
+#ifdef QRECOVER_PROBES
 // The rates 4 m/s hits produce, over incidence, heading and hit height (what the table's rate
-// axis must cover). A sweep, not a check: run with --gtest_also_run_disabled_tests.
-TEST(HardHits, DISABLED_PeakRatesOfFourMetrePerSecondHits) {
+// axis must cover). A sweep, not a check: in the
+// hard_hits_probe binary only (below).
+TEST(HardHitsProbe, PeakRatesOfFourMetrePerSecondHits) {
   double worst = 0.0;
   for (const double z : {-0.10, -0.06, -0.02, 0.0, 0.02, 0.05}) {
     for (const double incidence : {0.0, 22.5, 45.0}) {
@@ -140,8 +145,8 @@ TEST(HardHits, DISABLED_PeakRatesOfFourMetrePerSecondHits) {
 }
 
 // One hit from $QRECOVER_HIT = "speed,incidence_deg,hit_z_m,yaw_deg", strategy and baseline: a
-// measurement, not a check (--gtest_also_run_disabled_tests).
-TEST(HardHits, DISABLED_TheHitInTheEnvironment) {
+// measurement, not a check.
+TEST(HardHitsProbe, TheHitInTheEnvironment) {
   const char* text = std::getenv("QRECOVER_HIT");
   ASSERT_NE(text, nullptr);
   Hit hit;
@@ -151,6 +156,8 @@ TEST(HardHits, DISABLED_TheHitInTheEnvironment) {
   fly(hit, true);
   fly(hit, false);
 }
+
+#endif  // QRECOVER_PROBES
 
 }  // namespace
 }  // namespace qrecover::sim
