@@ -53,3 +53,20 @@ qrecover_add_gtest(sustained_thrust_tilt_test
   SOURCES SustainedThrustTiltTest.cpp
   LIBS qrecover_sim
   LABELS unit)
+
+# Hits beyond the paper's: at the CG's height, head-on at 4 m/s, below the CG.
+qrecover_add_gtest(hard_hits_test
+  SOURCES HardHitsTest.cpp
+  LIBS qrecover_montecarlo
+  LABELS unit)
+
+# The measurements behind docs/REACHABILITY.md (the 4 m/s rate sweep, one hit or one flip from the
+# environment): the same sources with their probes, built on request only, never run by ctest.
+foreach(probe hard_hits guard_falsification)
+  add_executable(${probe}_probe EXCLUDE_FROM_ALL)
+  qrecover_target_defaults(${probe}_probe)
+  target_compile_definitions(${probe}_probe PRIVATE QRECOVER_PROBES)
+  target_link_libraries(${probe}_probe PRIVATE qrecover_montecarlo GTest::gtest GTest::gtest_main)
+endforeach()
+target_sources(hard_hits_probe PRIVATE HardHitsTest.cpp)
+target_sources(guard_falsification_probe PRIVATE GuardFalsificationTest.cpp)
