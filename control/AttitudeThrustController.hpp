@@ -1,5 +1,5 @@
 #pragma once
-// One control step of issue 5, attitude to RawCommand: AttitudeController (eq. 13-16) ->
+// One control step, attitude to RawCommand: AttitudeController (eq. 13-16) ->
 // RateController (eq. 17) -> collective cut in RECOVERY (CollectiveThrust) -> ThrustAllocator ->
 // MotorModel (voltage compensation) -> four RawCommand values. The mode logic chooses the profile
 // (NORMAL or RECOVERY gains and limits) and the setpoint; this class holds only the controllers'

@@ -1,5 +1,5 @@
 #pragma once
-// Collective thrust in RECOVERY (issue 5): thrust along body -z pushes the vehicle toward the
+// Collective thrust in RECOVERY: thrust along body -z pushes the vehicle toward the
 // ground while the thrust axis points down, so the collective is cut toward the idle floor then
 // and restored as the thrust axis comes up:
 //   F = F_floor + (F_request - F_floor) max(0, cos(tilt))^exponent

@@ -1,4 +1,4 @@
-// Validation against closed-form sets (issue 6): the double integrator's reach tube with and
+// Validation against closed-form sets: the double integrator's reach tube with and
 // without a matched disturbance, and the braking avoid set. Each node's inside/outside
 // classification may differ from the analytic one only within 1.5 cells of the analytic
 // boundary.
@@ -21,7 +21,7 @@ namespace {
 // to reach, and with it V, is only Hoelder-1/2 continuous: on one side T grows like
 // sqrt(distance), so no finite-difference scheme transports values along the curve to
 // within a cell, and the error reaches every node fed by it (about 0.14 in x1 at 101 x 101,
-// halving with each refinement). Issue 6's 1.5-cell criterion is checked on all other nodes;
+// halving with each refinement). The 1.5-cell criterion is checked on all other nodes;
 // on the fed ones the solver must still be conservative (never inside where the analytic set
 // is not, beyond the 1.5 cells).
 bool fedBySwitchingCurve(double x1, double x2, double a) {

@@ -1,4 +1,4 @@
-// The motor lag in the recovery capture set (issue 6). The shipped table models the lag as a
+// The motor lag in the recovery capture set. The shipped table models the lag as a
 // coast of one time constant before the lag-free closed loop takes over (docs/REACHABILITY.md).
 // Checked here against the model with the lag as a third state (RecoveryAxisWithLag: the
 // delivered angular acceleration follows the command through the motors' first-order lag, the

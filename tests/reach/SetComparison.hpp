@@ -1,5 +1,5 @@
 #pragma once
-// The validation criterion of issue 6: a node may be classified (inside {V <= 0} or not)
+// The validation criterion: a node may be classified (inside {V <= 0} or not)
 // differently from the analytic set only within 1.5 cells of the analytic boundary.
 #include <cmath>
 #include <cstddef>

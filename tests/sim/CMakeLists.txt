@@ -21,14 +21,14 @@ target_compile_definitions(closed_loop_alloc_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
 
 # States inside the shipped recovery capture set, flown by the loop core (ClosedLoopSim) on the
-# nonlinear plant, all reach the target within the horizon (issue 6).
+# nonlinear plant, all reach the target within the horizon.
 qrecover_add_gtest(guard_falsification_test
   SOURCES GuardFalsificationTest.cpp
   LIBS qrecover_sim
   LABELS unit)
 
 # Every fault script of tools/emulator/scenarios/faults/ flown in process, each with the reaction
-# docs/FAULTS.md promises (issue 8).
+# docs/FAULTS.md promises.
 qrecover_add_gtest(fault_scenarios_test
   SOURCES FaultScenariosTest.cpp
   LIBS qrecover_sim

@@ -1,4 +1,4 @@
-// Falsification of the recovery capture set (issue 6): states sampled inside the shipped guard
+// Falsification of the recovery capture set: states sampled inside the shipped guard
 // table's set, each flown by qrecoverd's own loop core (its IMU stage on the emulated
 // ICM-42688-P, its estimator, its mode logic, the recovery controller and the allocation, the
 // DroneCAN ESC link to the emulated ESCs) on the full nonlinear plant (6-DoF rigid body with

@@ -65,7 +65,7 @@ TEST(PaperExperiments, TwoMetresPerSecondWithRecovery) {
   EXPECT_TRUE(r.recovered);
   EXPECT_FALSE(r.crashed);
   EXPECT_EQ(r.modeSequence(), "NORMAL>COLLISION>IDLING>RECOVERY>NORMAL");
-  // IDLING ends on the recovery capture set's table (issue 6), not on the timeout, and the true
+  // IDLING ends on the recovery capture set's table, not on the timeout, and the true
   // state at the switch lies inside that set.
   ASSERT_EQ(r.modes.size(), 4U);
   const ModeStep& to_recovery = r.modes[2];

@@ -85,7 +85,7 @@ target_compile_definitions(imu_hover_vcan_test PRIVATE
 add_dependencies(imu_hover_vcan_test qrecoverd qrecoverctl qrecover-emu)
 
 # Fault scripts (tools/emulator/scenarios/faults/) played by qrecover-emu over vcan and spidev,
-# the daemon's journal lines checked (issue 8).
+# the daemon's journal lines checked.
 qrecover_add_gtest(fault_scenario_vcan_test
   SOURCES fault_scenario_test.cpp
   LIBS qrecover_test_support

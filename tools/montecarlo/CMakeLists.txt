@@ -1,4 +1,4 @@
-# The Monte Carlo envelope of the collision-recovery strategy (issue 5): sampled wall hits and
+# The Monte Carlo envelope of the collision-recovery strategy: sampled wall hits and
 # free-air flights on the loop core and the plant (tools/sim), the strategy against the baseline.
 add_library(qrecover_montecarlo STATIC Envelope.cpp FreeAirFlight.cpp Sweep.cpp Summary.cpp)
 qrecover_target_defaults(qrecover_montecarlo)

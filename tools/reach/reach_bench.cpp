@@ -7,7 +7,7 @@
 // both WENO5 + TVD RK3, CFL 0.75, global Lax-Friedrichs, single precision, as many threads as
 // CPUs (2 on the reference machine). Figures per problem: wall time of the solve (median of
 // the runs), time steps, node updates per second (nodes x steps / time) and the speed-up over
-// ToolboxLS in GNU Octave 7.3 on this machine type (11.3 s and 196 s, issue 6).
+// ToolboxLS in GNU Octave 7.3 on this machine type (11.3 s and 196 s, docs/REFERENCE.md §5).
 //
 //   qrecover-reach-bench [--file F] [--no-record] [--runs N] [--threads N]
 #include <sys/resource.h>
