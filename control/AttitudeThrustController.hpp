@@ -18,7 +18,7 @@
 
 namespace qrecover::control {
 
-/// The airframe as the controller models it (defaults: the paper's, REFERENCE.md §1).
+/// The airframe as the controller models it (defaults: the paper's, docs/REFERENCE.md §1).
 struct ControlAirframe {
   double mass_kg = 0.536;  ///< [kg], > 0
   /// Diagonal of the body inertia [kg m^2], each > 0: m l^2/12 diag(4.5, 4.5, 7), l = 0.11 m.

@@ -14,7 +14,7 @@ namespace qrecover::control {
 struct RateControllerParams {
   /// Rate gain k_r per body axis (roll, pitch, yaw) [1/s], each in (0, 100]: the rate error
   /// decays as exp(-k_r t) while the torque is not saturated. 20/s is twice the inverse of the
-  /// 25 ms motor lag (REFERENCE.md §1) apart: damping about 0.7 with that lag.
+  /// 25 ms motor lag (docs/REFERENCE.md §1) apart: damping about 0.7 with that lag.
   Eigen::Vector3d rate_gain_1_s{20.0, 20.0, 10.0};
   /// Integral gain k_i per axis [1/s^2], each in [0, 1000]; 0 = no integral (eq. 17).
   Eigen::Vector3d integral_gain_1_s2 = Eigen::Vector3d::Zero();

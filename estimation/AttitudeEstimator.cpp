@@ -90,7 +90,7 @@ const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
     // is trusted again.
     boost_armed_ = true;
   }
-  // REFERENCE.md §2: the accelerometer measures gravity only when it reads about 1 g. A NaN
+  // docs/REFERENCE.md §2: the accelerometer measures gravity only when it reads about 1 g. A NaN
   // fails the comparison and is rejected too.
   const double deviation_m_s2 = std::abs(sample.accel_m_s2.norm() - kGravity_m_s2);
   // A vehicle that turns fast is not in the steady flight in which its accelerometer points at

@@ -1,7 +1,7 @@
 // The closed loop without noise: rigid-body rotation (eq. 5, 8) + AttitudeThrustController in its
 // RECOVERY profile (attitude, rate, collective cut, allocation with the motor thrust limits) over
 // 10,000 attitudes drawn uniformly on SO(3) with body rates up to 720 deg/s in a uniformly drawn
-// direction. Each run must reach the recovery target set (REFERENCE.md §1: tilt within 3 deg,
+// direction. Each run must reach the recovery target set (docs/REFERENCE.md §1: tilt within 3 deg,
 // roll and pitch rates within 15 deg/s, as the paper's §3.3) and must not turn through more than
 // 180 deg beyond what its initial rate forces.
 //

@@ -11,7 +11,7 @@ namespace {
 
 using test::bytesOf;
 
-// Check values of CRC-16-CCITT-FALSE, as in libcanard tests/test_crc.cpp (REFERENCE.md §3).
+// Check values of CRC-16-CCITT-FALSE, as in libcanard tests/test_crc.cpp (docs/REFERENCE.md §3).
 TEST(DroneCanCrc16, CheckValueOf123456789) {
   Crc16 crc;
   crc.add(bytesOf("123456789"));

@@ -7,7 +7,7 @@
 namespace qrecover::dronecan {
 namespace {
 
-// The frame decode example of REFERENCE.md §3 (PX4 libuavcan frame test).
+// The frame decode example of docs/REFERENCE.md §3 (PX4 libuavcan frame test).
 TEST(DroneCanFrameId, ParsesTheReferenceExample) {
   const std::uint32_t id = 0x104E202A;
   ASSERT_EQ(id, (16U << 24) | (20000U << 8) | 42U);

@@ -5,7 +5,7 @@
 namespace qrecover::dronecan {
 namespace {
 
-// The tail 0xD4 of the REFERENCE.md §3 example, "hello" + 0xD4.
+// The tail 0xD4 of the docs/REFERENCE.md §3 example, "hello" + 0xD4.
 TEST(DroneCanTailByte, DecodesTheReferenceExample) {
   const TailByte tail = decodeTailByte(0xD4);
   EXPECT_TRUE(tail.start_of_transfer);

@@ -1,6 +1,6 @@
 #pragma once
 // The double integrator x1' = x2, x2' = u + d, |u| <= a, |d| <= b (a matched disturbance).
-// Its time to reach the origin is known in closed form (REFERENCE.md §5, timeToReachOrigin()),
+// Its time to reach the origin is known in closed form (docs/REFERENCE.md §5, timeToReachOrigin()),
 // which makes it the solver's first validation problem, and ToolboxLS's doubleIntegratorTTR
 // example is one of the benchmarks.
 #include <array>
