@@ -1,8 +1,8 @@
 #pragma once
 // The attitude estimator: a quaternion complementary filter of Mahony type run at the IMU rate,
 // with gyro bias estimation, behaving as PX4's attitude_estimator_q does where it matters for a
-// collision (docs/REFERENCE.md §2): the accelerometer corrects the tilt only while it reads about 1 g,
-// the vehicle turns slowly, no axis clipped and no collision is flagged, so across an impact and
+// collision (docs/REFERENCE.md §2): the accelerometer corrects the tilt only while it reads about 1
+// g, the vehicle turns slowly, no axis clipped and no collision is flagged, so across an impact and
 // the tumble after it the attitude is pure gyro integration; after a long rejection a boosted gain
 // pulls the tilt back within about 0.5 s.
 //

@@ -28,7 +28,8 @@ TEST(DroneCanTransferEncoder, CountsFrames) {
   EXPECT_EQ(framesForPayload(35), 6U);  // 20 RawCommand items
 }
 
-// docs/REFERENCE.md §3: priority 16, type 20000, source 42, transfer id 20: 0x104E202A, "hello" + 0xD4.
+// docs/REFERENCE.md §3: priority 16, type 20000, source 42, transfer id 20: 0x104E202A, "hello" +
+// 0xD4.
 TEST(DroneCanTransferEncoder, EncodesTheReferenceSingleFrame) {
   std::array<can::CanFrame, 1> out{};
   const std::vector<std::uint8_t> hello = bytesOf("hello");
