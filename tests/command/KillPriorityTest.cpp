@@ -37,6 +37,9 @@ class KillPriority : public ServerFixture {
     const std::uint64_t arrived = loop.cycles();
     killer.send("kill\n");
     const std::optional<std::string> reply = killer.readLine(milliseconds(3000));
+    // The fake loop answers the kill (through the board) before it notes the cycle it handled it
+    // in: the reply may come first, so wait for the note; its cycle is the one of the handling.
+    (void)waitUntil([&] { return loop.killedInCycle().has_value(); }, milliseconds(1000));
     const std::optional<std::uint64_t> killed = loop.killedInCycle();
     EXPECT_EQ(reply, "ok killed");
     ASSERT_TRUE(killed.has_value())
