@@ -248,6 +248,9 @@ class ServiceUnderSystemd : public ::testing::Test {
                             // Nothing to hit and one RK4 step per sample: the emulator's CUSE
                             // thread shares the daemon's CPU, and the VM emulates it in software.
                             << "[scene]\nground = false\n[physics]\nmax_substep_s = 0.001\n"
+                            // The spin is the evidence of flight a resumed daemon must see again:
+                            // the rotors' drag at the hubs would damp it within seconds.
+                            << "drag_rotor_n_per_rad_s_m_s = 0.0\n"
                             // Without the rotors' vibration the held vehicle is at rest for the
                             // gyro bias window, as one on the ground with its motors off.
                             << "[imu]\nvibration_m_s2 = 0.0\n";
