@@ -102,6 +102,12 @@ struct Control {
   std::array<double, 3> rate_gain;         // [1/s]
   std::array<double, 3> rate_limit_deg_s;  // [deg/s]
   double yaw_weight;                       // [0, 1]
+  // The rate integral and the learnt hover thrust (docs/VEHICLE.md).
+  std::array<double, 3> rate_integral_gain;       // [1/s^2]
+  std::array<double, 3> rate_integral_limit_n_m;  // [N m]
+  double hover_thrust_min_ratio;                  // of mass x g
+  double hover_thrust_max_ratio;                  // of mass x g
+  double hover_thrust_drift;                      // [1/sqrt(s)]
 
   bool operator==(const Control&) const = default;
 };

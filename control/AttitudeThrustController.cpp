@@ -7,14 +7,29 @@ namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
+int signOf(double value) {
+  return (value > 0.0) - (value < 0.0);
+}
+
 RateControllerParams rateParams(const AttitudeThrustConfig& config,
                                 const ControlProfileParams& profile) {
   RateControllerParams params;
   params.rate_gain_1_s = profile.rate_gain_1_s;
   params.integral_gain_1_s2 = profile.rate_integral_gain_1_s2;
   params.integral_limit_n_m = profile.rate_integral_limit_n_m;
+  params.integrate = profile.rate_integral_learns;
   params.inertia_kg_m2 = config.airframe.inertia_kg_m2.asDiagonal();
   return params;
+}
+
+/// The integral as shipped (docs/VEHICLE.md): learnt in NORMAL and held through RECOVERY, whose
+/// large errors are the tumble's transient and whose wall contact is no property of the vehicle.
+void setShippedIntegral(AttitudeThrustConfig& config) {
+  for (ControlProfileParams* profile : {&config.normal, &config.recovery}) {
+    profile->rate_integral_gain_1_s2 = kShippedRateIntegralGain_1_s2;
+  }
+  config.normal.rate_integral_learns = true;
+  config.recovery.rate_integral_learns = false;
 }
 
 MotorModelParams motorParams(const ControlAirframe& airframe) {
@@ -33,6 +48,7 @@ AttitudeThrustConfig defaultAttitudeThrustConfig() {
   config.normal.rate_limit_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * kDegToRad;
   config.normal.allow_collective_increase = true;
   config.normal.cut_collective_when_inverted = false;
+  setShippedIntegral(config);
   // RECOVERY: faster attitude loop and 1000 deg/s roll/pitch, so a 180 deg error is taken at
   // about 2 k = 16 rad/s (920 deg/s) instead of crawling at 220 deg/s; the collective rises for
   // torque room (at the idle floor there is none otherwise) and is cut while inverted.
@@ -53,7 +69,9 @@ AttitudeThrustConfig baselineAttitudeThrustConfig() {
   config.normal.rate_limit_rad_s = Eigen::Vector3d(220.0, 220.0, 200.0) * kDegToRad;
   config.normal.allow_collective_increase = false;
   config.normal.cut_collective_when_inverted = false;
+  setShippedIntegral(config);
   config.recovery = config.normal;
+  config.recovery.rate_integral_learns = false;
   return config;
 }
 
@@ -78,8 +96,12 @@ void AttitudeThrustController::applyProfile(ControlProfile profile) {
 
 void AttitudeThrustController::reset() {
   attitude_.resetMemory();
+  last_saturation_ = {0, 0, 0};
+}
+
+void AttitudeThrustController::resetIntegral() {
+  reset();
   rate_.resetIntegral();
-  last_saturated_ = {false, false, false};
 }
 
 ControlOutput AttitudeThrustController::step(const ControlInput& input) {
@@ -94,7 +116,7 @@ ControlOutput AttitudeThrustController::step(const ControlInput& input) {
   out.rate_setpoint_rad_s = attitude_.update(input.q_world_from_body);
   out.attitude = attitude_.lastTerms();
 
-  out.rate = rate_.update(out.rate_setpoint_rad_s, input.rate_rad_s, input.dt_s, last_saturated_);
+  out.rate = rate_.update(out.rate_setpoint_rad_s, input.rate_rad_s, input.dt_s, last_saturation_);
   out.torque_setpoint_n_m = out.rate.torque_n_m;
 
   out.voltage_used_v = motor_model_.usableVoltage(input.battery_voltage_v);
@@ -111,7 +133,11 @@ ControlOutput AttitudeThrustController::step(const ControlInput& input) {
   out.torque_allocated_n_m = allocation.torque_n_m;
   out.collective_allocated_n = allocation.collective_n;
   out.allocation = allocation.status;
-  last_saturated_ = allocation.status.axisSaturated();
+  const std::array<bool, 3> saturated = allocation.status.axisSaturated();
+  for (std::size_t i = 0; i < 3; ++i) {
+    last_saturation_.at(i) =
+        saturated.at(i) ? signOf(out.torque_setpoint_n_m(static_cast<Eigen::Index>(i))) : 0;
+  }
 
   for (std::size_t i = 0; i < 4; ++i) {
     out.command_0_1.at(i) = motor_model_.commandFor(out.thrust_n.at(i), out.voltage_used_v);

@@ -18,6 +18,11 @@
 
 namespace qrecover::control {
 
+/// The shipped rate integral gain k_i (roll, pitch, yaw) [1/s^2]: PX4's ratio of I to P on the
+/// shipped k_r (MC_ROLLRATE_I / MC_ROLLRATE_P = 0.2 / 0.15, MC_YAWRATE_I / MC_YAWRATE_P = 0.1 /
+/// 0.2), measured in closed loop in docs/VEHICLE.md.
+inline const Eigen::Vector3d kShippedRateIntegralGain_1_s2{27.0, 27.0, 5.0};
+
 /// The airframe as the controller models it (defaults: the paper's, REFERENCE.md §1).
 struct ControlAirframe {
   double mass_kg = 0.536;  ///< [kg], > 0
@@ -37,9 +42,14 @@ struct ControlProfileParams {
   double yaw_weight = 0.4;  ///< share of the yaw error corrected with the tilt [-], [0, 1]
   /// Body-rate limits (roll, pitch, yaw) [rad/s], > 0. Default 220, 220, 200 deg/s (PX4).
   Eigen::Vector3d rate_limit_rad_s{3.8397, 3.8397, 3.4907};
-  Eigen::Vector3d rate_gain_1_s{20.0, 20.0, 10.0};                    ///< k_r of eq. 17 [1/s]
-  Eigen::Vector3d rate_integral_gain_1_s2 = Eigen::Vector3d::Zero();  ///< [1/s^2], >= 0
-  Eigen::Vector3d rate_integral_limit_n_m{0.05, 0.05, 0.02};          ///< [N m], >= 0
+  Eigen::Vector3d rate_gain_1_s{20.0, 20.0, 10.0};  ///< k_r of eq. 17 [1/s]
+  /// k_i of the rate integral [1/s^2], >= 0; 0: eq. 17 as the paper has it. Shipped:
+  /// kShippedRateIntegralGain_1_s2.
+  Eigen::Vector3d rate_integral_gain_1_s2 = Eigen::Vector3d::Zero();
+  /// |tau_i| limit [N m], >= 0: a motor at 75 % and the CG 1 cm off need about 0.08 N m.
+  Eigen::Vector3d rate_integral_limit_n_m{0.1, 0.1, 0.02};
+  /// false: the profile holds the integral it was handed (neither learns nor forgets it).
+  bool rate_integral_learns = true;
   /// The allocation may raise the collective above the request to make roll/pitch torque room
   /// (false: PX4 without airmode, the baseline).
   bool allow_collective_increase = true;
@@ -98,12 +108,17 @@ class AttitudeThrustController {
   /// One control step. Allocates nothing.
   ControlOutput step(const ControlInput& input);
 
-  /// Forgets the sign memory, the rate integral and the last saturation (on a mode entry).
+  /// Forgets the sign memory and the last saturation (on a mode entry); keeps the rate integral,
+  /// which describes the vehicle (its motors, its centre of gravity), not the manoeuvre.
   void reset();
+  /// Zeroes the rate integral as well (disarmed or on the ground: a new flight starts clean).
+  void resetIntegral();
 
   [[nodiscard]] const AttitudeThrustConfig& config() const { return config_; }
   [[nodiscard]] const MotorModel& motorModel() const { return motor_model_; }
   [[nodiscard]] const ThrustAllocator& allocator() const { return allocator_; }
+  /// The rate integral tau_i [N m], body.
+  [[nodiscard]] const Eigen::Vector3d& rateIntegral() const { return rate_.integral(); }
 
  private:
   void applyProfile(ControlProfile profile);
@@ -114,7 +129,8 @@ class AttitudeThrustController {
   ThrustAllocator allocator_;
   MotorModel motor_model_;
   ControlProfile profile_ = ControlProfile::kNormal;
-  std::array<bool, 3> last_saturated_{false, false, false};
+  /// The direction each axis could not deliver at the last step (+1, -1, 0).
+  std::array<int, 3> last_saturation_{0, 0, 0};
 };
 
 }  // namespace qrecover::control

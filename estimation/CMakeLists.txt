@@ -4,6 +4,7 @@ add_library(qrecover_estimation STATIC
   AttitudeEstimator.cpp
   CollisionDetector.cpp
   GyroBiasCalibrator.cpp
+  HoverThrustEstimator.cpp
   ImuMounting.cpp)
 qrecover_target_defaults(qrecover_estimation)
 target_link_libraries(qrecover_estimation PUBLIC Eigen3::Eigen)

@@ -59,6 +59,8 @@ void toCycleMsg(const daemon::CycleRecord& r, CycleMsg& out) noexcept {
   out.esc_stale_mask = r.esc_stale_mask;
   out.esc_error_mask = r.esc_error_mask;
   out.battery_voltage_v = r.battery_voltage_v;
+  out.hover_thrust_ratio = r.hover_thrust_ratio;
+  copyArray(r.rate_integral_n_m, out.rate_integral_n_m);
   out.late_wakeups = r.late_wakeups;
   out.missed_periods = r.missed_periods;
   out.can_tx_dropped = r.can_tx_dropped;
@@ -120,6 +122,8 @@ daemon::CycleRecord toCycleRecord(const CycleMsg& m) noexcept {
   r.esc_stale_mask = m.esc_stale_mask;
   r.esc_error_mask = m.esc_error_mask;
   r.battery_voltage_v = m.battery_voltage_v;
+  r.hover_thrust_ratio = m.hover_thrust_ratio;
+  copyArray(m.rate_integral_n_m, r.rate_integral_n_m);
   r.late_wakeups = m.late_wakeups;
   r.missed_periods = m.missed_periods;
   r.can_tx_dropped = m.can_tx_dropped;

@@ -12,6 +12,12 @@ namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 constexpr std::int64_t kNsPerMs = 1'000'000;
 constexpr double kStandardGravityM_s2 = 9.80665;
+// NORMAL's descent arrest after a recovery ends once the integrated vertical speed has stayed
+// below kDescentSettledM_s for kDescentSettleS, or after kDescentArrestMaxS (the IMU-integrated
+// speed drifts with the accelerometer's bias and the tilt error: 0.05 m/s^2 is 0.15 m/s in 3 s).
+constexpr double kDescentSettledM_s = 0.03;
+constexpr double kDescentSettleS = 0.3;
+constexpr double kDescentArrestMaxS = 3.0;
 // uavcan.protocol.NodeStatus mode OPERATIONAL: the daemon runs its loop whatever the vehicle's
 // state; the state shows in the health.
 constexpr std::uint8_t kNodeModeOperational = 0;
@@ -48,6 +54,7 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   core.hover_collective_thrust = static_cast<float>(std::clamp(hover, 0.0, 1.0));
   core.period_ns = periodNsOf(config.loop.rate_hz);
   core.hover_thrust_n = config.airframe.mass_kg * kStandardGravityM_s2;
+  core.hover_thrust.nominal_hover_n = core.hover_thrust_n;
 
   // The controllers: the shipped profiles with the airframe and the gains of the config; the
   // baseline (recovery off) flies PX4-like limits in both profiles.
@@ -70,6 +77,15 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   c.normal.rate_limit_rad_s = {n.rate_limit_deg_s[0] * kDegToRad, n.rate_limit_deg_s[1] * kDegToRad,
                                n.rate_limit_deg_s[2] * kDegToRad};
   c.normal.yaw_weight = n.yaw_weight;
+  for (control::ControlProfileParams* profile : {&c.normal, &c.recovery}) {
+    profile->rate_integral_gain_1_s2 = {n.rate_integral_gain[0], n.rate_integral_gain[1],
+                                        n.rate_integral_gain[2]};
+    profile->rate_integral_limit_n_m = {n.rate_integral_limit_n_m[0], n.rate_integral_limit_n_m[1],
+                                        n.rate_integral_limit_n_m[2]};
+  }
+  core.hover_thrust.min_ratio = n.hover_thrust_min_ratio;
+  core.hover_thrust.max_ratio = n.hover_thrust_max_ratio;
+  core.hover_thrust.process_noise_1_sqrt_s = n.hover_thrust_drift;
   if (config.recovery.enabled) {
     const auto& r = config.recovery;
     c.recovery.attitude_gain_1_s.x() = r.attitude_gain;
@@ -112,6 +128,7 @@ LoopCore::LoopCore(const LoopCoreConfig& config, const Clock& clock, ImuSource& 
       controller_(config.controller),
       modes_(config.modes, config.guard != nullptr ? *config.guard : no_guard_),
       expected_thrust_(config.motors),
+      hover_thrust_(config.hover_thrust),
       talking_(config.listen_ns <= 0) {}  // without a listen window the bus is ours from the start
 
 void LoopCore::step() noexcept {
@@ -131,6 +148,7 @@ void LoopCore::step() noexcept {
   gateSends();
   markStage(observer_, LoopStage::kVehicle);
   runFlightModes(now_ns);
+  learnHoverThrust();
   markStage(observer_, LoopStage::kModes);
   computeMotorCommands(now_ns);
   markStage(observer_, LoopStage::kController);
@@ -366,13 +384,12 @@ void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {
   if (vehicle_.state() != VehicleState::kArmed || !config_.recovery_enabled ||
       imu.status != ImuStatus::kReady) {
     publishModeChange(modes_.reset(now_ns), now_ns);
+    descent_m_s_ = 0.0;
+    descent_arrest_s_ = -1.0;
     return;
   }
-  if (modes_.mode() == control::FlightMode::kNormal) {
-    descent_m_s_ = 0.0;
-  } else {
-    descent_m_s_ += imu.accel_world_m_s2.z() * static_cast<double>(config_.period_ns) * 1e-9;
-  }
+  integrateDescent();
+  followDescentArrest();
   const control::ModeTransition t =
       modes_.step({.now_ns = now_ns,
                    .collision_detected = imu.collision_detected,
@@ -381,11 +398,50 @@ void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {
                    .state = control::tiltCoordinates(imu.attitude, imu.rate_rad_s),
                    .descent_m_s = descent_m_s_});
   publishModeChange(t, now_ns);
+  if (t.from == control::FlightMode::kRecovery && t.to == control::FlightMode::kNormal) {
+    descent_arrest_s_ = 0.0;  // RECOVERY let go below max_descent: NORMAL stops the rest
+    descent_settled_s_ = 0.0;
+  }
   if (t.to == control::FlightMode::kRecovery && t.from != control::FlightMode::kRecovery) {
-    // Level with the heading the vehicle has now; the controller starts from a clean memory.
+    // Level with the heading the vehicle has now; the controller starts from a clean attitude
+    // memory and keeps the rate integral NORMAL learnt (the motors are the same after a hit).
     recovery_setpoint_ = control::levelAttitudeOf(imu.attitude);
     controller_.reset();
   }
+}
+
+void LoopCore::integrateDescent() noexcept {
+  const double dt_s = static_cast<double>(config_.period_ns) * 1e-9;
+  const double accel_down_m_s2 = imu_.view().accel_world_m_s2.z();
+  if (modes_.mode() == control::FlightMode::kNormal && descent_arrest_s_ < 0.0) {
+    // Level flight before an impact: the speed that counts is the one the hit gives.
+    descent_m_s_ = 0.0;
+  } else {
+    descent_m_s_ += accel_down_m_s2 * dt_s;
+  }
+}
+
+void LoopCore::followDescentArrest() noexcept {
+  if (descent_arrest_s_ < 0.0) {
+    return;
+  }
+  if (modes_.mode() != control::FlightMode::kNormal) {
+    descent_arrest_s_ = -1.0;  // a new collision: RECOVERY arrests again
+    return;
+  }
+  const double dt_s = static_cast<double>(config_.period_ns) * 1e-9;
+  descent_arrest_s_ += dt_s;
+  descent_settled_s_ =
+      std::abs(descent_m_s_) < kDescentSettledM_s ? descent_settled_s_ + dt_s : 0.0;
+  // Stopped, or long enough that the integrated speed's drift would matter more than the fall.
+  if (descent_settled_s_ >= kDescentSettleS || descent_arrest_s_ >= kDescentArrestMaxS) {
+    descent_arrest_s_ = -1.0;
+  }
+}
+
+double LoopCore::descentArrestFactor() const noexcept {
+  // Thrust that stops a vertical speed v within 1 / descent_gain: m (g + gain v) over m g.
+  return std::clamp(1.0 + config_.descent_gain_1_s * descent_m_s_ / kStandardGravityM_s2, 0.0, 3.0);
 }
 
 void LoopCore::publishModeChange(const control::ModeTransition& t, std::int64_t now_ns) noexcept {
@@ -438,6 +494,36 @@ void LoopCore::runController(const Eigen::Quaterniond& q_setpoint, double collec
   last_control_ns_ = now_ns;
 }
 
+bool LoopCore::learnsHoverThrust() const noexcept {
+  const ImuView& imu = imu_.view();
+  // Flying under the controller's last commands (what the sample measured), with the thrust axis
+  // reading the rotors alone: no contact, no tumble's transient, nothing clipped by the
+  // allocation (then the model's thrust is not what was asked for).
+  const bool flying_controlled =
+      flying_ && controlling_ && imu.status == ImuStatus::kReady && imu.samples_this_cycle > 0;
+  const bool mode_clean =
+      vehicle_.state() == VehicleState::kFailsafe ||
+      (vehicle_.state() == VehicleState::kArmed && modes_.mode() == control::FlightMode::kNormal);
+  const control::AllocationStatus& a = control_.allocation;
+  const bool unsaturated =
+      !a.roll_pitch_saturated && !a.collective_raised && !a.collective_lowered && !a.yaw_saturated;
+  return flying_controlled && mode_clean && unsaturated && !imu.collision_active &&
+         !modes_.accelerometerUntrusted();
+}
+
+void LoopCore::learnHoverThrust() noexcept {
+  hover_thrust_.predict(static_cast<double>(config_.period_ns) * 1e-9);
+  if (!learnsHoverThrust()) {
+    return;
+  }
+  // The specific force back in the body (eq. 11 undone), along the thrust axis -z (FRD).
+  const ImuView& imu = imu_.view();
+  const Eigen::Vector3d specific_force_body =
+      imu.attitude.conjugate() *
+      (imu.accel_world_m_s2 - Eigen::Vector3d(0.0, 0.0, kStandardGravityM_s2));
+  (void)hover_thrust_.update(expected_thrust_.totalN(), -specific_force_body.z());
+}
+
 void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
   const bool was_controlling = controlling_;
   controlling_ = false;
@@ -455,8 +541,13 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
           const Eigen::Quaterniond q(
               static_cast<double>(s.attitude_wxyz[0]), static_cast<double>(s.attitude_wxyz[1]),
               static_cast<double>(s.attitude_wxyz[2]), static_cast<double>(s.attitude_wxyz[3]));
+          // The stream's collective is the configured vehicle's: scaled by the learnt hover ratio,
+          // its hover value holds the real one up.
+          // After a recovery, until the fall has stopped, the descent arrest rides on it.
+          const double arrest = descent_arrest_s_ >= 0.0 ? descentArrestFactor() : 1.0;
           const double collective_n = static_cast<double>(s.collective_thrust) * 4.0 *
-                                      config_.controller.airframe.max_thrust_per_motor_n;
+                                      config_.controller.airframe.max_thrust_per_motor_n *
+                                      hover_thrust_.ratio() * arrest;
           runController(q.normalized(), collective_n, control::ControlProfile::kNormal, now_ns);
         } else {
           allMotors(config_.idle_command);  // armed on the ground: idle until a stream flies it
@@ -469,16 +560,12 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
         allMotors(config_.idling_command);
         break;
       case control::FlightMode::kRecovery:
-        runController(
-            recovery_setpoint_,
-            std::clamp(config_.hover_thrust_n *
-                           (1.0 + config_.descent_gain_1_s * descent_m_s_ / kStandardGravityM_s2),
-                       0.0, 3.0 * config_.hover_thrust_n),
-            control::ControlProfile::kRecovery, now_ns);
+        runController(recovery_setpoint_, hover_thrust_.hoverThrustN() * descentArrestFactor(),
+                      control::ControlProfile::kRecovery, now_ns);
         break;
     }
   } else {  // FAILSAFE
-    const double descent_n = config_.failsafe_descent_fraction * config_.hover_thrust_n;
+    const double descent_n = config_.failsafe_descent_fraction * hover_thrust_.hoverThrustN();
     if (!flying_) {
       allMotors(config_.idle_command);
     } else if (imu.status == ImuStatus::kReady) {
@@ -493,6 +580,12 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
           std::lround(command * double{dronecan::RawCommand::kCommandMax}),
           static_cast<long>(config_.idle_command), long{dronecan::RawCommand::kCommandMax})));
     }
+  }
+  if (!flying_) {
+    // On the ground (or disarmed) a new flight starts from the configured vehicle: the hover
+    // thrust is unobservable there and the integral has nothing to hold.
+    hover_thrust_.reset();
+    controller_.resetIntegral();
   }
   if (controlling_ && !was_controlling) {
     // Entering closed loop: the next dt is one period, the memories are fresh.
@@ -591,6 +684,11 @@ void LoopCore::publishCycle(std::int64_t now_ns) noexcept {
   record.collective_setpoint_n = static_cast<float>(control_.collective_setpoint_n);
   record.allocation_saturated = control_.allocation.roll_pitch_saturated;
   record.battery_voltage_v = static_cast<float>(battery_voltage_v_);
+  record.hover_thrust_ratio = static_cast<float>(hover_thrust_.ratio());
+  for (int axis = 0; axis < 3; ++axis) {
+    record.rate_integral_n_m[static_cast<std::size_t>(axis)] =
+        static_cast<float>(controller_.rateIntegral()[axis]);
+  }
   record.imu_samples_lost = imu.samples_lost;
   record.imu_errors = imu.errors;
   record.attitude_wxyz = {

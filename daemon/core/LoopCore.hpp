@@ -27,7 +27,9 @@
 // The motors by state and mode:
 //   DISARMED, KILLED      zero
 //   ARMED, NORMAL         no setpoint stream since arming: every motor at idle (armed on the
-//                         ground); a stream: the attitude controller tracks its setpoint
+//                         ground); a stream: the attitude controller tracks its setpoint, the
+//                         collective scaled by the learnt hover ratio (and, after a recovery,
+//                         the descent arrest until the fall has stopped)
 //   ARMED, COLLISION      every motor at the idle floor, the controller off (never stopped: a
 //                         sensorless motor needs 0.1 s to restart)
 //   ARMED, IDLING         every motor at the idling throttle
@@ -56,6 +58,7 @@
 #include "daemon/core/StageObserver.hpp"
 #include "daemon/core/VehicleStateMachine.hpp"
 #include "daemon/rt/SpscRing.hpp"
+#include "estimation/HoverThrustEstimator.hpp"
 
 namespace qrecover::daemon {
 
@@ -90,8 +93,11 @@ struct LoopCoreConfig {
   const control::ReachabilityGuard* guard = nullptr;
   /// RawCommand of every motor in IDLING [0, 8191].
   std::int16_t idling_command = 0;
-  /// The collective that holds the vehicle up, m g [N].
+  /// The collective that holds the configured vehicle up, m g [N]; the learnt ratio
+  /// (hover_thrust) multiplies it and every collective NORMAL, RECOVERY and FAILSAFE fly.
   double hover_thrust_n = 0.536 * 9.80665;
+  /// The hover-thrust estimator (its nominal_hover_n is hover_thrust_n).
+  estimation::HoverThrustEstimatorParams hover_thrust{};
   /// RECOVERY's collective: hover + m descent_gain v_down [1/s], so that the fall the tumble gave
   /// the vehicle is stopped (v_down integrated from the world acceleration since the collision).
   double descent_gain_1_s = 8.0;
@@ -160,6 +166,9 @@ class LoopCore {
   [[nodiscard]] const ImuView& imu() const noexcept { return imu_.view(); }
   [[nodiscard]] control::FlightMode mode() const noexcept { return modes_.mode(); }
   [[nodiscard]] const control::ControlOutput& lastControl() const noexcept { return control_; }
+  [[nodiscard]] const estimation::HoverThrustEstimator& hoverThrust() const noexcept {
+    return hover_thrust_;
+  }
 
  private:
   void reportShell(std::int64_t now_ns) noexcept;
@@ -175,6 +184,16 @@ class LoopCore {
   void publishResumeRefused(const Command& resume, Reason reason, std::int64_t now_ns) noexcept;
   void runFlightModes(std::int64_t now_ns) noexcept;
   void publishModeChange(const control::ModeTransition& t, std::int64_t now_ns) noexcept;
+  /// The vertical speed from the world acceleration (eq. 11), down positive, into descent_m_s_.
+  void integrateDescent() noexcept;
+  /// NORMAL's descent arrest after a recovery: how long it has run, and whether it is done.
+  void followDescentArrest() noexcept;
+  /// The collective's factor that stops the fall: 1 + descent_gain v_down / g, in [0, 3].
+  [[nodiscard]] double descentArrestFactor() const noexcept;
+  /// The hover-thrust estimator on this cycle's sample and the thrust of the period it measured,
+  /// where the thrust axis reads the rotors alone (learnsHoverThrust).
+  void learnHoverThrust() noexcept;
+  [[nodiscard]] bool learnsHoverThrust() const noexcept;
   void computeMotorCommands(std::int64_t now_ns) noexcept;
   void runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
                      control::ControlProfile profile, std::int64_t now_ns) noexcept;
@@ -218,6 +237,7 @@ class LoopCore {
   control::NoGuard no_guard_{};
   control::FlightModes modes_;
   ExpectedThrust expected_thrust_;
+  estimation::HoverThrustEstimator hover_thrust_;
   Eigen::Quaterniond recovery_setpoint_ = Eigen::Quaterniond::Identity();
   control::ControlOutput control_{};
   bool controlling_ = false;  // the controller produced this cycle's commands
@@ -228,8 +248,12 @@ class LoopCore {
   std::int64_t last_control_ns_ = 0;
   std::uint64_t collisions_reported_ = 0;
   /// Vertical speed since the last collision, down positive [m/s]: the world acceleration
-  /// (eq. 11) integrated from the impact, where level flight had none.
+  /// (eq. 11) integrated from the impact until the descent arrest is done, where level flight
+  /// had none.
   double descent_m_s_ = 0.0;
+  /// NORMAL after a recovery, still stopping the fall: time since it started [s]; < 0: not.
+  double descent_arrest_s_ = -1.0;
+  double descent_settled_s_ = 0.0;  // the integrated speed within kDescentSettledM_s for this long
   double battery_voltage_v_ = 0.0;  // this cycle's readBatteryVoltageV()
 
   // Listen before talking (gateSends): the bus not yet heard quiet for the window; this cycle's

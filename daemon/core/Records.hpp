@@ -154,6 +154,8 @@ struct CycleRecord {
   float collective_setpoint_n = 0.0F;          ///< after the RECOVERY cut
   bool allocation_saturated = false;           ///< roll/pitch torque did not fit
   float battery_voltage_v = 0.0F;              ///< from the ESCs, 0 if none reported
+  float hover_thrust_ratio = 0.0F;             ///< learnt hover thrust / (config mass x g)
+  std::array<float, 3> rate_integral_n_m{};    ///< the rate integral tau_i (eq. 17)
 
   // The loop's inputs, for qrecover-replay: the raw IMU samples, the commands and what the ESCs
   // reported (everything else the core reads is above: the shell's counters).

@@ -237,6 +237,14 @@ std::vector<Column> makeColumns() {
       "collective_setpoint_f", [](auto& r) -> auto& { return r.collective_setpoint_n; }));
   c.push_back(real(
       "battery_v_f", [](auto& r) -> auto& { return r.battery_voltage_v; }));
+  c.push_back(real(
+      "hover_thrust_ratio_f", [](auto& r) -> auto& { return r.hover_thrust_ratio; }));
+  for (int i = 0; i < 3; ++i) {
+    c.push_back(real(
+        "rate_integral_" + axis(i) + "_f", [i](auto& r) -> auto& {
+          return r.rate_integral_n_m[static_cast<std::size_t>(i)];
+        }));
+  }
 
   // The cycle's inputs.
   c.push_back(integer(

@@ -190,5 +190,43 @@ TEST(ClosedLoop, TenThousandAttitudesAndRatesReachTheTargetSetWithoutUnwinding) 
   EXPECT_LE(percentile(times, 1.0), 2.0);
 }
 
+/// NORMAL hovering level for 3 s with motor `weak` (1..4) at `scale` of its thrust: the tilt at
+/// the end [rad]. Rotation only, as above; the thrust each motor makes is scaled before the torque.
+double tiltWithAWeakMotor(const AttitudeThrustConfig& config, int weak, double scale) {
+  AttitudeThrustController controller(config);
+  const Body body(config.airframe.inertia_kg_m2);
+  ControlInput input;
+  input.collective_thrust_n = config.airframe.mass_kg * 9.80665;
+  input.dt_s = kDt;
+  input.profile = ControlProfile::kNormal;
+  RotState s;
+  for (int i = 0; i < static_cast<int>(3.0 / kDt); ++i) {
+    input.q_world_from_body = s.q;
+    input.rate_rad_s = s.w;
+    ControlOutput out = controller.step(input);
+    out.thrust_n.at(static_cast<std::size_t>(weak - 1)) *= scale;
+    s = body.step(s, controller.allocator().torqueOf(out.thrust_n), kDt);
+  }
+  return tiltOf(s.q);
+}
+
+TEST(ClosedLoop, TheRateIntegralHoldsLevelWithAWeakMotor) {
+  // Without the integral the rate loop's proportional term balances a motor at 80 % with a
+  // standing rate error, and the attitude loop with a standing tilt (about 6 deg); the shipped
+  // integral takes the torque up.
+  AttitudeThrustConfig proportional = defaultAttitudeThrustConfig();
+  proportional.normal.rate_integral_gain_1_s2.setZero();
+  for (int motor = 1; motor <= 4; ++motor) {
+    const double without = tiltWithAWeakMotor(proportional, motor, 0.8);
+    const double with = tiltWithAWeakMotor(defaultAttitudeThrustConfig(), motor, 0.8);
+    EXPECT_GT(without, 2.0 * kDeg) << "motor " << motor;
+    EXPECT_LT(with, 0.2 * kDeg) << "motor " << motor;
+    std::printf(
+        "[ figures  ] motor %d at 80 %%: tilt after 3 s %.2f deg without the integral, "
+        "%.3f deg with it\n",
+        motor, without / kDeg, with / kDeg);
+  }
+}
+
 }  // namespace
 }  // namespace qrecover::control

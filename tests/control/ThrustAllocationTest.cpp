@@ -171,15 +171,49 @@ TEST(RateController, Eq17AndAntiWindup) {
   const RateControlTerms t = rate.update(sp, w, 0.0, {false, false, false});
   const Eigen::Vector3d expected = j * params.rate_gain_1_s.cwiseProduct(sp - w) + w.cross(j * w);
   EXPECT_LT((t.torque_n_m - expected).norm(), 1e-15);
-  // Integrates, clamps at its limit, freezes the saturated axis.
+  // Integrates, clamps at its limit, does not grow toward the saturated direction (pitch asks
+  // for more negative torque, which the allocation could not give).
   for (int i = 0; i < 1000; ++i) {
-    rate.update(sp, w, 0.001, {false, true, false});
+    rate.update(sp, w, 0.001, {0, -1, 0});
   }
   EXPECT_NEAR(rate.integral().x(), 0.01, 1e-15);
   EXPECT_DOUBLE_EQ(rate.integral().y(), 0.0);
   EXPECT_GT(rate.integral().z(), 0.0);
+  // eq. 17 with the integral of the previous step.
+  const Eigen::Vector3d before = rate.integral();
+  const RateControlTerms held = rate.update(sp, w, 0.001, {0, -1, 0});
+  EXPECT_LT((held.torque_n_m - expected - before).norm(), 1e-15);
   rate.resetIntegral();
   EXPECT_EQ(rate.integral(), Eigen::Vector3d::Zero());
+}
+
+TEST(RateController, AntiWindupIsDirectionalAndLargeErrorsFade) {
+  RateControllerParams params;
+  params.integral_gain_1_s2 = Eigen::Vector3d::Constant(30.0);
+  RateController rate(params);
+  // Saturated positive on roll: a positive error does not wind up, a negative one unwinds.
+  rate.update(Eigen::Vector3d(0.5, 0.0, 0.0), Eigen::Vector3d::Zero(), 0.01, {1, 0, 0});
+  EXPECT_DOUBLE_EQ(rate.integral().x(), 0.0);
+  rate.update(Eigen::Vector3d(-0.5, 0.0, 0.0), Eigen::Vector3d::Zero(), 0.01, {1, 0, 0});
+  EXPECT_LT(rate.integral().x(), 0.0);
+  rate.resetIntegral();
+  // PX4's fade: 100 deg/s integrates at 94 %, 400 deg/s and more not at all.
+  const double deg = std::numbers::pi / 180.0;
+  const double j = params.inertia_kg_m2(0, 0);
+  rate.update(Eigen::Vector3d(100.0 * deg, 0.0, 0.0), Eigen::Vector3d::Zero(), 0.01, {});
+  EXPECT_NEAR(rate.integral().x(), (1.0 - 1.0 / 16.0) * j * 30.0 * 100.0 * deg * 0.01, 1e-15);
+  rate.resetIntegral();
+  rate.update(Eigen::Vector3d(900.0 * deg, -400.0 * deg, 0.0), Eigen::Vector3d::Zero(), 0.01, {});
+  EXPECT_EQ(rate.integral(), Eigen::Vector3d::Zero());
+  // A profile that holds its integral: neither learns nor forgets.
+  rate.update(Eigen::Vector3d(0.1, 0.0, 0.0), Eigen::Vector3d::Zero(), 0.01, {});
+  const Eigen::Vector3d learnt = rate.integral();
+  params.integrate = false;
+  rate.setParams(params);
+  const RateControlTerms held =
+      rate.update(Eigen::Vector3d(0.3, 0.2, 0.1), Eigen::Vector3d::Zero(), 0.01, {});
+  EXPECT_EQ(rate.integral(), learnt);
+  EXPECT_TRUE(held.integral_frozen[0] && held.integral_frozen[1] && held.integral_frozen[2]);
 }
 
 TEST(AttitudeThrustController, HoverLevelAndRecoveryCutAndVoltage) {

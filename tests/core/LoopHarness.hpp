@@ -18,10 +18,14 @@
 namespace qrecover::daemon::test {
 
 /// The configuration the benches run: the shipped defaults, but with motors on permuted
-/// RawCommand slots so that a command reaching the wrong ESC shows.
+/// RawCommand slots so that a command reaching the wrong ESC shows, and the hover thrust fixed at
+/// the config's (min = max ratio 1): the benches' IMUs read rest whatever the motors do, a vehicle
+/// held on the bench, where the learnt hover thrust is unobservable.
 inline config::Config benchConfig() {
   config::Config config = config::defaults();
   config.esc.esc_index = {2, 0, 3, 1};
+  config.control.hover_thrust_min_ratio = 1.0;
+  config.control.hover_thrust_max_ratio = 1.0;
   return config;
 }
 

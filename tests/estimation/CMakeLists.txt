@@ -1,7 +1,8 @@
 # Tests of estimation/: the attitude estimator, the gyro bias calibrator and the IMU mounting,
 # against synthetic samples of known motion, on the host.
 qrecover_add_gtest(estimation_test
-  SOURCES AttitudeEstimatorTest.cpp GyroBiasCalibratorTest.cpp ImuMountingTest.cpp
+  SOURCES AttitudeEstimatorTest.cpp GyroBiasCalibratorTest.cpp HoverThrustEstimatorTest.cpp
+    ImuMountingTest.cpp
   LIBS qrecover_estimation
   LABELS unit)
 

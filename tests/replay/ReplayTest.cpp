@@ -176,7 +176,15 @@ TEST(Replay, AChangedCollisionThresholdIsReportedAtTheImpact) {
   const std::size_t impact =
       firstCycleWhere(f.cycles, [](const CycleRecord& r) { return r.collision_active; });
   ASSERT_LT(impact, f.cycles.size());
-  EXPECT_EQ(result.differences.front().first_cycle, f.cycles[impact].cycle) << describe(result);
+  // Within the impact's event: its first samples clip the accelerometer (+-16 g), which counts as
+  // a collision whatever the threshold, so the replay may part from the recording only where the
+  // residual falls back below 20 g.
+  const auto event_end =
+      std::find_if(f.cycles.begin() + static_cast<std::ptrdiff_t>(impact), f.cycles.end(),
+                   [](const CycleRecord& r) { return !r.collision_active; });
+  ASSERT_NE(event_end, f.cycles.end());
+  EXPECT_GE(result.differences.front().first_cycle, f.cycles[impact].cycle) << describe(result);
+  EXPECT_LE(result.differences.front().first_cycle, event_end->cycle) << describe(result);
 }
 
 TEST(Replay, AGapStopsTheReplayAndSaysWhere) {

@@ -35,3 +35,12 @@ qrecover_add_gtest(fault_scenarios_test
   LABELS unit)
 target_compile_definitions(fault_scenarios_test PRIVATE
   QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
+
+# The learnt hover thrust: the 2.0 m/s wall hit with the plant's mass +-20 % of the config's and a
+# sagging battery holds its height after the recovery.
+qrecover_add_gtest(hover_thrust_sim_test
+  SOURCES HoverThrustTest.cpp
+  LIBS qrecover_sim
+  LABELS unit)
+target_compile_definitions(hover_thrust_sim_test PRIVATE
+  QRECOVER_SCENARIOS="${CMAKE_SOURCE_DIR}/tools/emulator/scenarios")
