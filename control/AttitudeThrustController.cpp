@@ -116,6 +116,8 @@ ControlOutput AttitudeThrustController::step(const ControlInput& input) {
   out.rate_setpoint_rad_s = attitude_.update(input.q_world_from_body);
   out.attitude = attitude_.lastTerms();
 
+  rate_.setIntegrating(p.rate_integral_learns &&
+                       out.attitude.tilt_rad <= p.rate_integral_max_tilt_error_rad);
   out.rate = rate_.update(out.rate_setpoint_rad_s, input.rate_rad_s, input.dt_s, last_saturation_);
   out.torque_setpoint_n_m = out.rate.torque_n_m;
 

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <numbers>
 
 #include "control/AttitudeController.hpp"
 #include "control/CollectiveThrust.hpp"
@@ -50,6 +51,11 @@ struct ControlProfileParams {
   Eigen::Vector3d rate_integral_limit_n_m{0.1, 0.1, 0.02};
   /// false: the profile holds the integral it was handed (neither learns nor forgets it).
   bool rate_integral_learns = true;
+  /// The integral learns only while the tilt error is within this [rad], [0, pi]: the trim it
+  /// learns is the vehicle's near its setpoint; far from it the errors are the manoeuvre's (a
+  /// righting flip), or the vehicle cannot move (held, on the ground) and would only wind it up.
+  /// 15 deg: more than a motor at 75 % leaves without the integral (6 deg at 80 %).
+  double rate_integral_max_tilt_error_rad = 15.0 * std::numbers::pi / 180.0;
   /// The allocation may raise the collective above the request to make roll/pitch torque room
   /// (false: PX4 without airmode, the baseline).
   bool allow_collective_increase = true;

@@ -46,6 +46,8 @@ class RateController {
       : params_(params) {}
 
   void setParams(const RateControllerParams& params) { params_ = params; }
+  /// Whether the next updates learn (params.integrate), without touching the rest.
+  void setIntegrating(bool integrate) { params_.integrate = integrate; }
   [[nodiscard]] const RateControllerParams& params() const { return params_; }
 
   /// eq. 17. rate_setpoint and rate in body axes [rad/s]; dt_s the time since the previous update

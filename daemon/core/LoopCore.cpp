@@ -18,6 +18,13 @@ constexpr double kStandardGravityM_s2 = 9.80665;
 constexpr double kDescentSettledM_s = 0.03;
 constexpr double kDescentSettleS = 0.3;
 constexpr double kDescentArrestMaxS = 3.0;
+// The hover thrust learns only within this tilt error of the setpoint [rad] (15 deg).
+constexpr double kHoverLearnMaxTiltErrorRad = 15.0 * 3.14159265358979323846 / 180.0;
+// ... and, after a manoeuvre beyond that, once the vertical speed integrated since is below this
+// [m/s] (drag along the thrust axis: 0.02 N at 0.5 m/s on the plant, 0.4 % of its weight), or
+// after kManoeuvreMaxS [s] (the integrated speed drifts).
+constexpr double kHoverLearnMaxSpeedM_s = 0.5;
+constexpr double kManoeuvreMaxS = 10.0;
 // uavcan.protocol.NodeStatus mode OPERATIONAL: the daemon runs its loop whatever the vehicle's
 // state; the state shows in the health.
 constexpr std::uint8_t kNodeModeOperational = 0;
@@ -507,12 +514,42 @@ bool LoopCore::learnsHoverThrust() const noexcept {
   const control::AllocationStatus& a = control_.allocation;
   const bool unsaturated =
       !a.roll_pitch_saturated && !a.collective_raised && !a.collective_lowered && !a.yaw_saturated;
-  return flying_controlled && mode_clean && unsaturated && !imu.collision_active &&
-         !modes_.accelerometerUntrusted();
+  // Near the setpoint: far from it (a righting flip, a vehicle held) the modelled thrust is the
+  // least true (the motors' lag at full swing) and the rotors may not be what carries it.
+  const bool near_setpoint = control_.attitude.tilt_rad <= kHoverLearnMaxTiltErrorRad;
+  return flying_controlled && mode_clean && unsaturated && near_setpoint && !imu.collision_active &&
+         !modes_.accelerometerUntrusted() && !manoeuvre_.active;
+}
+
+void LoopCore::followManoeuvre() noexcept {
+  // A vehicle that fell (or climbed) fast in a manoeuvre far from its setpoint has drag along
+  // its thrust axis (0.5 N at 6 m/s on the plant, a tenth of its weight): the thrust axis then
+  // reads more than the rotors. The vertical speed is integrated from the manoeuvre's start, and
+  // learning waits until it is small again (or kManoeuvreMaxS, the integral's drift).
+  const double dt_s = static_cast<double>(config_.period_ns) * 1e-9;
+  const bool far = !controlling_ || control_.attitude.tilt_rad > kHoverLearnMaxTiltErrorRad ||
+                   modes_.mode() != control::FlightMode::kNormal;
+  if (far && !manoeuvre_.active) {
+    manoeuvre_ = {.active = true};
+  }
+  if (!manoeuvre_.active) {
+    return;
+  }
+  manoeuvre_.speed_down_m_s += imu_.view().accel_world_m_s2.z() * dt_s;
+  manoeuvre_.elapsed_s += dt_s;
+  const bool slow = std::abs(manoeuvre_.speed_down_m_s) < kHoverLearnMaxSpeedM_s;
+  if ((!far && slow) || manoeuvre_.elapsed_s >= kManoeuvreMaxS) {
+    manoeuvre_ = {};
+  }
 }
 
 void LoopCore::learnHoverThrust() noexcept {
   hover_thrust_.predict(static_cast<double>(config_.period_ns) * 1e-9);
+  if (flying_ && imu_.view().status == ImuStatus::kReady) {
+    followManoeuvre();
+  } else {
+    manoeuvre_ = {};
+  }
   if (!learnsHoverThrust()) {
     return;
   }

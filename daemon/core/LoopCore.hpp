@@ -194,6 +194,8 @@ class LoopCore {
   /// where the thrust axis reads the rotors alone (learnsHoverThrust).
   void learnHoverThrust() noexcept;
   [[nodiscard]] bool learnsHoverThrust() const noexcept;
+  /// The vertical speed since the vehicle was last far from its setpoint (learnsHoverThrust).
+  void followManoeuvre() noexcept;
   void computeMotorCommands(std::int64_t now_ns) noexcept;
   void runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
                      control::ControlProfile profile, std::int64_t now_ns) noexcept;
@@ -238,6 +240,12 @@ class LoopCore {
   control::FlightModes modes_;
   ExpectedThrust expected_thrust_;
   estimation::HoverThrustEstimator hover_thrust_;
+  struct Manoeuvre {
+    bool active = false;          // far from the setpoint since, and not slow again yet
+    double speed_down_m_s = 0.0;  // the world acceleration integrated since [m/s]
+    double elapsed_s = 0.0;
+  };
+  Manoeuvre manoeuvre_{};
   Eigen::Quaterniond recovery_setpoint_ = Eigen::Quaterniond::Identity();
   control::ControlOutput control_{};
   bool controlling_ = false;  // the controller produced this cycle's commands

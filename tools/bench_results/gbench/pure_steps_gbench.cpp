@@ -26,6 +26,7 @@
 #include "daemon/core/RecoveryGuard.hpp"
 #include "estimation/AttitudeEstimator.hpp"
 #include "estimation/CollisionDetector.hpp"
+#include "estimation/HoverThrustEstimator.hpp"
 #include "spi/icm42688/FifoPacket.hpp"
 #include "tools/bench_results/MotionInputs.hpp"
 
@@ -112,6 +113,37 @@ void recoveryControllerStep(benchmark::State& state) {
   }
 }
 BENCHMARK(recoveryControllerStep);
+
+// NORMAL flight: the same step with the rate integral learning (the recovery profile holds it).
+void normalControllerStep(benchmark::State& state) {
+  static const std::vector<Input> in = bench::makeMotionInputs(kInputs, 9, bench::kSteadyRates);
+  control::AttitudeThrustController controller;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const Input& x = in[k++ & (kInputs - 1)];
+    benchmark::DoNotOptimize(controller.step({.q_world_from_body = x.q,
+                                              .rate_rad_s = x.rate,
+                                              .q_setpoint = Eigen::Quaterniond::Identity(),
+                                              .collective_thrust_n = 5.26,
+                                              .battery_voltage_v = 15.8,
+                                              .dt_s = 1e-3,
+                                              .profile = control::ControlProfile::kNormal}));
+  }
+}
+BENCHMARK(normalControllerStep);
+
+// One cycle of the hover-thrust estimator: predict and update on a noisy thrust-axis reading.
+void hoverThrustEstimatorStep(benchmark::State& state) {
+  const auto& in = inputs();
+  estimation::HoverThrustEstimator estimator;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    const Input& x = in[k++ & (kInputs - 1)];
+    estimator.predict(1e-3);
+    benchmark::DoNotOptimize(estimator.update(5.26, -x.sample.accel_m_s2.z()));
+  }
+}
+BENCHMARK(hoverThrustEstimatorStep);
 
 void allocation(benchmark::State& state) {
   const config::Config cfg = config::defaults();
