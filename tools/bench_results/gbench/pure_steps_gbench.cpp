@@ -97,8 +97,9 @@ void modeLogicStep(benchmark::State& state) {
 }
 BENCHMARK(modeLogicStep);
 
-void recoveryControllerStep(benchmark::State& state) {
-  const auto& in = inputs();
+/// The controller step in one profile over `in`, cycled.
+void controllerSteps(benchmark::State& state, const std::vector<Input>& in,
+                     control::ControlProfile profile) {
   control::AttitudeThrustController controller;
   std::uint64_t k = 0;
   for (auto _ : state) {
@@ -109,26 +110,19 @@ void recoveryControllerStep(benchmark::State& state) {
                                               .collective_thrust_n = 5.26,
                                               .battery_voltage_v = 15.8,
                                               .dt_s = 1e-3,
-                                              .profile = control::ControlProfile::kRecovery}));
+                                              .profile = profile}));
   }
+}
+
+void recoveryControllerStep(benchmark::State& state) {
+  controllerSteps(state, inputs(), control::ControlProfile::kRecovery);
 }
 BENCHMARK(recoveryControllerStep);
 
 // NORMAL flight: the same step with the rate integral learning (the recovery profile holds it).
 void normalControllerStep(benchmark::State& state) {
   static const std::vector<Input> in = bench::makeMotionInputs(kInputs, 9, bench::kSteadyRates);
-  control::AttitudeThrustController controller;
-  std::uint64_t k = 0;
-  for (auto _ : state) {
-    const Input& x = in[k++ & (kInputs - 1)];
-    benchmark::DoNotOptimize(controller.step({.q_world_from_body = x.q,
-                                              .rate_rad_s = x.rate,
-                                              .q_setpoint = Eigen::Quaterniond::Identity(),
-                                              .collective_thrust_n = 5.26,
-                                              .battery_voltage_v = 15.8,
-                                              .dt_s = 1e-3,
-                                              .profile = control::ControlProfile::kNormal}));
-  }
+  controllerSteps(state, in, control::ControlProfile::kNormal);
 }
 BENCHMARK(normalControllerStep);
 
