@@ -2,6 +2,7 @@
 # against synthetic samples of known motion, on the host.
 qrecover_add_gtest(estimation_test
   SOURCES AttitudeEstimatorTest.cpp DragAidedTiltTest.cpp GyroBiasCalibratorTest.cpp
+    HoverThrustEstimatorTest.cpp
     ImuMountingTest.cpp
   LIBS qrecover_estimation
   LABELS unit)
