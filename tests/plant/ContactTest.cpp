@@ -140,5 +140,38 @@ TEST(OffCentreHit, RollsAsTheLeverArmPredicts) {
   EXPECT_GT(below.rate.x(), 1.0);
 }
 
+// What the IMU reads through a hit with the wall's friction: the friction's linear zone (below
+// slip_speed_m_s) is stiff against the sub-step, so the derivative at one instant swings with it,
+// while the body's velocity barely changes. The mean acceleration over each advance is the
+// velocity's change, and integrates to it exactly; the instantaneous one does not.
+TEST(FrictionHit, TheMeanAccelerationIntegratesToTheVelocityThroughTheHit) {
+  QuadrotorParams p = wallParams(0.0);
+  p.contact.friction = 0.3;
+  const Plane wall = Scene::wall({1.0, 0.0, 0.0}, {-1.0, 0.0, 0.0});
+  Scene scene;
+  scene.planes.push_back(wall);
+  Quadrotor quad(p, scene);
+  RigidBodyState s;
+  s.position_m = wall.point_m + 0.2 * wall.normal;
+  s.velocity_m_s = {2.0, 0.0, 0.0};
+  s.rate_rad_s = {0.0, 0.0, 0.1};  // the ring's contact point slides a little along the wall
+  s.q_world_from_body = quaternionFromEuler(0.0, 0.0, std::atan(1.0) * 2.0);
+  quad.setState(s);
+  Eigen::Vector3d mean_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d instant_sum = Eigen::Vector3d::Zero();
+  bool touched = false;
+  for (int i = 0; i < 200; ++i) {  // 1 ms a sample, as the IMU model samples at 1 kHz
+    quad.advance(1e-3);
+    touched = touched || quad.contactActive();
+    mean_sum += quad.meanAcceleration().accel_world_m_s2 * 1e-3;
+    instant_sum += quad.acceleration().accel_world_m_s2 * 1e-3;
+  }
+  ASSERT_TRUE(touched);
+  const Eigen::Vector3d change = quad.state().velocity_m_s - s.velocity_m_s;
+  EXPECT_LT((mean_sum - change).norm(), 1e-9);
+  EXPECT_GT((instant_sum - change).norm(), 0.05) << "the friction is no longer stiff: "
+                                                 << "the mean is still right, this test is not";
+}
+
 }  // namespace
 }  // namespace qrecover::plant

@@ -3,7 +3,7 @@
 namespace qrecover::plant {
 
 ImuMeasurement ImuSampler::measureNow(std::int64_t time_ns) {
-  const Acceleration a = plant_.acceleration();
+  const Acceleration a = plant_.meanAcceleration();
   return imu_.measure(time_ns, plant_.state(), a.accel_world_m_s2, a.angular_accel_body_rad_s2,
                       plant_.motorSpeedsRadS(), plant_.motorPhasesRad());
 }

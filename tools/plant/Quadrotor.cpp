@@ -120,10 +120,12 @@ void Quadrotor::advance(double dt_s) {
   const int n = count < 1.0 ? 1 : static_cast<int>(count);
   const double h = dt_s / static_cast<double>(n);
   const double start_s = time_s_;
+  const RigidBodyState start = state_;
   for (int k = 0; k < n; ++k) {
     substep(h);
   }
   time_s_ = start_s + dt_s;  // no round-off drift from the sum of sub-steps
+  noteMeanAcceleration(start, dt_s);
   if (motion_ != nullptr) {
     const KinematicSample s = motion_->at(time_s_);
     state_ = s.state;
@@ -159,6 +161,20 @@ Acceleration Quadrotor::acceleration() const {
   }
   const RigidBodyDerivative d = derivative(state_, motorSpeedsRadS());
   return {d.accel_m_s2, d.angular_accel_rad_s2};
+}
+
+void Quadrotor::noteMeanAcceleration(const RigidBodyState& start, double dt_s) {
+  if (motion_ != nullptr) {
+    mean_acceleration_.reset();
+    return;
+  }
+  mean_acceleration_ = Acceleration{(state_.velocity_m_s - start.velocity_m_s) / dt_s,
+                                    (state_.rate_rad_s - start.rate_rad_s) / dt_s};
+}
+
+Acceleration Quadrotor::meanAcceleration() const {
+  return mean_acceleration_.has_value() && motion_ == nullptr ? *mean_acceleration_
+                                                              : acceleration();
 }
 
 double hoverCommand(const QuadrotorParams& params, double battery_voltage_v) {

@@ -6,6 +6,7 @@
 // one at its start, and its charge integrates the current at the start. Contact episodes are
 // started and ended between sub-steps. Pure: no I/O, no clock, no allocation in advance().
 #include <array>
+#include <optional>
 
 #include "tools/plant/Battery.hpp"
 #include "tools/plant/Drag.hpp"
@@ -52,7 +53,10 @@ class Quadrotor {
   /// The scene's planes are what the vehicle can hit (empty: free space).
   explicit Quadrotor(const QuadrotorParams& params, Scene scene = Scene{});
 
-  void setState(const RigidBodyState& state) { state_ = state; }
+  void setState(const RigidBodyState& state) {
+    state_ = state;
+    mean_acceleration_.reset();  // a state set from outside has no motion behind it
+  }
   [[nodiscard]] const RigidBodyState& state() const { return state_; }
 
   /// Commands in [0, 1] for motors 1..4 (index 0..3), held until the next call.
@@ -89,9 +93,15 @@ class Quadrotor {
   [[nodiscard]] bool contactActive() const { return contact_.active; }
   [[nodiscard]] double penetrationM() const { return contact_.max_penetration_m; }
 
-  /// Accelerations at the present state and motor speeds (for the IMU model); in kinematic mode
-  /// the trajectory's.
+  /// Accelerations at the present state and motor speeds; in kinematic mode the trajectory's.
   [[nodiscard]] Acceleration acceleration() const;
+  /// The mean accelerations over the last advance(): the change of velocity and body rate over
+  /// its dt (acceleration() before the first, and in kinematic mode). What the IMU model reads:
+  /// a sensor's sample is the band-limited motion between samples, and in a contact the
+  /// instantaneous derivative swings with the friction's linear zone, which is stiff against
+  /// the sub-step (a hit at the CG's height read 9 g upward while the body's vertical speed
+  /// changed by 0.01 m/s).
+  [[nodiscard]] Acceleration meanAcceleration() const;
 
   /// hoverCommand() at the present battery voltage.
   [[nodiscard]] double hoverCommand() const;
@@ -102,6 +112,7 @@ class Quadrotor {
   [[nodiscard]] RigidBodyDerivative derivative(const RigidBodyState& state,
                                                const std::array<double, 4>& speed_rad_s) const;
   void substep(double h_s);
+  void noteMeanAcceleration(const RigidBodyState& start, double dt_s);
 
   QuadrotorParams params_;
   Eigen::Matrix3d inertia_inverse_;
@@ -113,6 +124,7 @@ class Quadrotor {
   ContactReport contact_;
   const PrescribedMotion* motion_ = nullptr;
   Acceleration prescribed_acceleration_;
+  std::optional<Acceleration> mean_acceleration_;  // over the last advance(), none before it
   double time_s_ = 0.0;
 };
 
