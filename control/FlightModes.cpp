@@ -96,12 +96,16 @@ FlightModes::FlightModes(const FlightModesConfig& config, const ReachabilityGuar
 ModeTransition FlightModes::enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept {
   const ModeTransition transition{
       .from = mode_, .to = to, .cause = cause, .guard_value = guard_value_};
+  if (mode_ == FlightMode::kNormal && to == FlightMode::kCollision) {
+    thrust_cut_ = false;  // a new event
+  }
   mode_ = to;
   entered_ns_ = now_ns;
   in_target_since_ns_ = -1;
   if (to == FlightMode::kCollision) {
     rotated_ = false;
   }
+  thrust_cut_ = thrust_cut_ || to == FlightMode::kIdling;
   return transition;
 }
 
@@ -146,6 +150,7 @@ ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
 
 ModeTransition FlightModes::stepCollision(const FlightModeInputs& in, double in_mode_s) noexcept {
   rotated_ = rotated_ || in.state.rate_rad_s.cwiseAbs().maxCoeff() > config_.no_rotation_rate_rad_s;
+  thrust_cut_ = thrust_cut_ || rotated_;  // the motors drop to the idle floor from this cycle
   const bool ended = !in.contact_active;
   if (ended || in_mode_s >= config_.collision_max_s) {
     const ModeCause cause = ended ? ModeCause::kContactEnded : ModeCause::kCollisionTimeout;
@@ -182,6 +187,7 @@ ModeTransition FlightModes::reset(std::int64_t now_ns) noexcept {
 
 ModeTransition FlightModes::resume(std::int64_t now_ns) noexcept {
   guard_value_ = 0.0;
+  thrust_cut_ = true;  // the ESCs stopped on their timeout while no daemon ran
   return enter(FlightMode::kRecovery, ModeCause::kResumed, now_ns);
 }
 

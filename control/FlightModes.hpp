@@ -174,6 +174,11 @@ class FlightModes {
   [[nodiscard]] bool holdsThrust() const noexcept {
     return mode_ == FlightMode::kCollision && !rotated_;
   }
+  /// Since the vehicle left NORMAL, the motors were cut (COLLISION at the idle floor, IDLING, or
+  /// a resume): the fall that the cut caused is what RECOVERY's descent arrest is for. A hit that
+  /// kept the thrust loses only what the wall gives, as a vehicle without the strategy does, and
+  /// an arrest on the speed integrated through the impact would add that integral's error.
+  [[nodiscard]] bool thrustWasCut() const noexcept { return thrust_cut_; }
 
  private:
   ModeTransition enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept;
@@ -187,7 +192,8 @@ class FlightModes {
   std::int64_t entered_ns_ = 0;
   std::int64_t in_target_since_ns_ = -1;
   double guard_value_ = 0.0;
-  bool rotated_ = false;  ///< since the detection, a roll or pitch rate passed no_rotation_rate
+  bool rotated_ = false;     ///< since the detection, a roll or pitch rate passed no_rotation_rate
+  bool thrust_cut_ = false;  ///< see thrustWasCut()
 };
 
 }  // namespace qrecover::control
