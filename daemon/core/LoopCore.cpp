@@ -18,6 +18,11 @@ constexpr double kStandardGravityM_s2 = 9.80665;
 constexpr double kDescentSettledM_s = 0.03;
 constexpr double kDescentSettleS = 0.3;
 constexpr double kDescentArrestMaxS = 3.0;
+// In NORMAL the vertical speed is integrated with this leak [s], so that a hit finds the speed the
+// vehicle had in the last second before it (the fall the detection's first samples did not see, a
+// heavier vehicle's sag after a release) and the arrest stops the whole fall; the leak bounds the
+// accelerometer bias's share to bias x 1 s, as a steady climb or descent is the stream's business.
+constexpr double kNormalSpeedLeakS = 1.0;
 // The hover thrust learns only within this tilt error of the setpoint [rad] (15 deg).
 constexpr double kHoverLearnMaxTiltErrorRad = 15.0 * 3.14159265358979323846 / 180.0;
 // ... and, after a manoeuvre beyond that, once the vertical speed integrated since is below this
@@ -408,7 +413,8 @@ void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {
                    .state = control::tiltCoordinates(imu.attitude, imu.rate_rad_s),
                    .descent_m_s = descent_m_s_});
   publishModeChange(t, now_ns);
-  if (t.from == control::FlightMode::kRecovery && t.to == control::FlightMode::kNormal) {
+  if (t.from == control::FlightMode::kRecovery && t.to == control::FlightMode::kNormal &&
+      modes_.thrustWasCut()) {
     descent_arrest_s_ = 0.0;  // RECOVERY let go below max_descent: NORMAL stops the rest
     descent_settled_s_ = 0.0;
   }
@@ -423,11 +429,9 @@ void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {
 void LoopCore::integrateDescent() noexcept {
   const double dt_s = static_cast<double>(config_.period_ns) * 1e-9;
   const double accel_down_m_s2 = imu_.view().accel_world_m_s2.z();
+  descent_m_s_ += accel_down_m_s2 * dt_s;
   if (modes_.mode() == control::FlightMode::kNormal && descent_arrest_s_ < 0.0) {
-    // Level flight before an impact: the speed that counts is the one the hit gives.
-    descent_m_s_ = 0.0;
-  } else {
-    descent_m_s_ += accel_down_m_s2 * dt_s;
+    descent_m_s_ -= descent_m_s_ * dt_s / kNormalSpeedLeakS;
   }
 }
 
@@ -602,8 +606,10 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
         allMotors(config_.idling_command);
         break;
       case control::FlightMode::kRecovery:
-        runController(recovery_setpoint_, hover_thrust_.hoverThrustN() * descentArrestFactor(),
-                      control::ControlProfile::kRecovery, now_ns);
+        runController(
+            recovery_setpoint_,
+            hover_thrust_.hoverThrustN() * (modes_.thrustWasCut() ? descentArrestFactor() : 1.0),
+            control::ControlProfile::kRecovery, now_ns);
         break;
     }
   } else {  // FAILSAFE
