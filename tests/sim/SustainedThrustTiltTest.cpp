@@ -3,7 +3,8 @@
 // vehicle reads as level to a filter that takes the specific force for -g. With the drag model
 // (estimator.drag_linear) the estimate must stay within 2 deg of the truth through 3 s of a
 // sustained 0.3 g horizontal acceleration, and through NORMAL flight on a motor at 80 % of its
-// thrust; without it (drag_linear = 0, the Mahony correction) it does not.
+// thrust; without it (drag_linear = 0, the Mahony correction) it does not. With the rate integral
+// (shipped) the weak motor's vehicle holds level within 2 deg.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +21,9 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kG = 9.80665;
 constexpr double kHoldS = 1.5;
+// A motor that weakens at once tilts the vehicle until the rate integral has learnt it: its zero
+// at k_i / k_r = 1.35 rad/s settles in about a second (docs/VEHICLE.md §10).
+constexpr double kSettleS = 1.5;
 
 plant::Scenario highUp() {
   plant::Scenario s;
@@ -37,10 +41,11 @@ double tiltErrorDeg(const Eigen::Quaterniond& truth, const Eigen::Quaterniond& e
 }
 
 struct Flight {
-  double max_error_deg = 0.0;    ///< |true - estimated tilt| after the release
-  double mean_accel_m_s2 = 0.0;  ///< the true horizontal speed gained / the time
-  double max_tilt_deg = 0.0;     ///< true
-  double speed_m_s = 0.0;        ///< true horizontal speed at the end
+  double max_error_deg = 0.0;     ///< |true - estimated tilt| after the release
+  double mean_accel_m_s2 = 0.0;   ///< the true horizontal speed gained / the time
+  double max_tilt_deg = 0.0;      ///< true
+  double settled_tilt_deg = 0.0;  ///< true, the largest from kSettleS after the release on
+  double speed_m_s = 0.0;         ///< true horizontal speed at the end
 };
 
 struct Case {
@@ -48,9 +53,10 @@ struct Case {
   plant::Scenario scenario = highUp();
   /// Horizontal acceleration north the pitch setpoint asks for [m/s^2]; 0: level.
   double accel_m_s2 = 0.0;
-  /// Motor 2's thrust as a fraction of the others' from the release (its speed scaled by the
-  /// square root: the ESC's command is what the plant's motor sees).
-  double motor2_thrust = 1.0;
+  /// The weak motor's thrust as a fraction of the others' from the release (its speed scaled by
+  /// the square root: the ESC's command is what the plant's motor sees).
+  double weak_motor_thrust = 1.0;
+  std::size_t weak_motor = 1;  ///< index 0..3 (motor 2 by default)
   double seconds = 3.0;
 };
 
@@ -80,7 +86,7 @@ Flight fly(const Case& c) {
   ClosedLoopSim sim(config, c.scenario, {}, kHoldS);
   bool armed = false;
   const auto steps = static_cast<int>((kHoldS + c.seconds) * 1000.0);
-  const double scale = std::sqrt(c.motor2_thrust);
+  const double scale = std::sqrt(c.weak_motor_thrust);
   double start_speed = 0.0;
   for (int k = 0; k < steps; ++k) {
     const double t = sim.elapsedS() - kHoldS;
@@ -97,7 +103,7 @@ Flight fly(const Case& c) {
     sim.step();
     if (t > 0.0 && scale != 1.0) {
       std::array<double, 4> commands = sim.quadrotor().motorCommands();
-      commands[1] *= scale;  // held until the ESCs' next output
+      commands[c.weak_motor] *= scale;  // held until the ESCs' next output
       sim.quadrotor().setMotorCommands(commands);
     }
     if (t <= 0.0) {
@@ -107,8 +113,11 @@ Flight fly(const Case& c) {
     out.max_error_deg = std::max(
         out.max_error_deg,
         tiltErrorDeg(sim.quadrotor().state().q_world_from_body, sim.core().imu().attitude));
-    out.max_tilt_deg =
-        std::max(out.max_tilt_deg, tiltDeg(sim.quadrotor().state().q_world_from_body));
+    const double tilt = tiltDeg(sim.quadrotor().state().q_world_from_body);
+    out.max_tilt_deg = std::max(out.max_tilt_deg, tilt);
+    if (t >= kSettleS) {
+      out.settled_tilt_deg = std::max(out.settled_tilt_deg, tilt);
+    }
   }
   EXPECT_EQ(sim.core().state(), daemon::VehicleState::kArmed);
   out.speed_m_s = sim.quadrotor().state().velocity_m_s.head<2>().norm();
@@ -117,8 +126,11 @@ Flight fly(const Case& c) {
 }
 
 void print(const char* name, const Flight& f) {
-  std::printf("%-40s tilt error max %5.2f deg, true tilt max %5.1f deg, %4.2f g, %5.2f m/s\n", name,
-              f.max_error_deg, f.max_tilt_deg, f.mean_accel_m_s2 / kG, f.speed_m_s);
+  std::printf(
+      "%-40s tilt error max %5.2f deg, true tilt max %5.1f deg (from %.1f s on %4.1f), %4.2f g, "
+      "%5.2f m/s\n",
+      name, f.max_error_deg, f.max_tilt_deg, kSettleS, f.settled_tilt_deg, f.mean_accel_m_s2 / kG,
+      f.speed_m_s);
 }
 
 TEST(SustainedThrustTilt, StaysTrueThroughThreeSecondsAtPointThreeG) {
@@ -136,17 +148,34 @@ TEST(SustainedThrustTilt, StaysTrueThroughThreeSecondsAtPointThreeG) {
 }
 
 TEST(SustainedThrustTilt, TracksTheTrueTiltOnAMotorAtEightyPercent) {
+  // Without the rate integral the weak motor leans the vehicle for the whole flight: the
+  // sustained tilt of the thrust that the estimate must see through.
   Case c;
-  c.motor2_thrust = 0.8;
+  c.weak_motor_thrust = 0.8;
+  c.config.control.rate_integral_gain = {0.0, 0.0, 0.0};
   const Flight drag = fly(c);
-  print("motor 2 at 80 %, drag model", drag);
-  EXPECT_GT(drag.max_tilt_deg, 5.0);  // without integral action the vehicle leans
+  print("motor 2 at 80 %, no integral, drag model", drag);
+  EXPECT_GT(drag.settled_tilt_deg, 5.0);
   EXPECT_LE(drag.max_error_deg, 2.0);
 
   c.config.estimator.drag_linear = 0.0;
   const Flight mahony = fly(c);
-  print("motor 2 at 80 %, Mahony", mahony);
+  print("motor 2 at 80 %, no integral, Mahony", mahony);
   EXPECT_GT(mahony.max_error_deg, 4.0);
+}
+
+TEST(SustainedThrustTilt, TheShippedVehicleHoldsLevelOnAMotorAtEightyPercent) {
+  // The shipped config (rate integral and drag model on): from kSettleS after the motor weakens,
+  // the true tilt stays within 2 deg, and the estimate with it.
+  for (const std::size_t motor : {std::size_t{0}, std::size_t{2}}) {
+    Case c;
+    c.weak_motor_thrust = 0.8;
+    c.weak_motor = motor;
+    const Flight f = fly(c);
+    print(motor == 0 ? "motor 1 at 80 %, shipped" : "motor 3 at 80 %, shipped", f);
+    EXPECT_LE(f.settled_tilt_deg, 2.0) << "motor " << motor + 1;
+    EXPECT_LE(f.max_error_deg, 2.0) << "motor " << motor + 1;
+  }
 }
 
 TEST(SustainedThrustTilt, HoldsWithAWrongDragCoefficientAndStrongVibration) {
