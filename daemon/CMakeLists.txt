@@ -3,11 +3,6 @@
 add_subdirectory(core)
 add_subdirectory(command)
 
-# The cycle CSV (qrecoverd --record, qrecover-recorder, qrecover-replay): format and reader.
-add_library(qrecover_cycle_csv STATIC shell/CycleCsvRecorder.cpp)
-qrecover_target_defaults(qrecover_cycle_csv)
-target_link_libraries(qrecover_cycle_csv PUBLIC qrecover_loop_core)
-
 # The flight-state file a daemon leaves for its successor (also the fuzz target's).
 add_library(qrecover_flight_state STATIC shell/FlightStateFile.cpp)
 qrecover_target_defaults(qrecover_flight_state)
@@ -17,15 +12,13 @@ set(shell_sources
   shell/DaemonOptions.cpp
   shell/Daemon.cpp
   shell/JournalLogger.cpp
-  shell/RealtimeSetup.cpp
-  shell/ServiceSupervisor.cpp
-  shell/TelemetryThread.cpp)
+  shell/ServiceSupervisor.cpp)
 # qrecover_shell_library(NAME): the real-time shell as library NAME.
 function(qrecover_shell_library name)
   add_library(${name} STATIC ${shell_sources})
   qrecover_target_defaults(${name})
   target_link_libraries(${name} PUBLIC
-    qrecover_flight_state qrecover_cycle_csv qrecover_loop_core qrecover_command
+    qrecover_flight_state qrecover_realtime qrecover_records qrecover_loop_core qrecover_command
     qrecover_esc_link_config qrecover_can qrecover_config qrecover_telemetry PkgConfig::SYSTEMD
     Threads::Threads)
 endfunction()

@@ -27,4 +27,4 @@ add_library(qrecover_telemetry STATIC
   RecordMapping.cpp)
 qrecover_target_defaults(qrecover_telemetry)
 target_include_directories(qrecover_telemetry PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(qrecover_telemetry PUBLIC qrecover_msgs qrecover_loop_core qrecover_config)
+target_link_libraries(qrecover_telemetry PUBLIC qrecover_msgs qrecover_records qrecover_config)

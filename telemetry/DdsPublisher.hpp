@@ -1,6 +1,6 @@
 #pragma once
 // The loop's records over DDS (docs/TELEMETRY.md), a consumer of the telemetry thread
-// (daemon/shell/TelemetryThread.hpp): never on the loop's thread, so it may block briefly in
+// (realtime/TelemetryThread.hpp): never on the loop's thread, so it may block briefly in
 // Cyclone, but it never makes the loop wait. Cycles go out dds.state_batch to a State_ sample on
 // rt/qrecover/state and one every 1/lite_rate_hz on rt/qrecover/state_lite, every event on
 // rt/qrecover/event, the counters at health_rate_hz on rt/qrecover/health, and Info_ once.
@@ -13,7 +13,7 @@
 #include <string>
 
 #include "config/Config.hpp"
-#include "daemon/shell/RecordConsumer.hpp"
+#include "records/RecordConsumer.hpp"
 #include "telemetry/DdsDomain.hpp"
 #include "telemetry/LoopHealth.hpp"
 #include "telemetry/RecordMapping.hpp"

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "daemon/shell/RecordConsumer.hpp"
+#include "records/RecordConsumer.hpp"
 #include "telemetry/DdsPublisher.hpp"
 
 namespace qrecover::telemetry {

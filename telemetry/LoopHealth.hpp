@@ -4,14 +4,14 @@
 // window, and each cycle's wake-up lateness, binned over the whole run.
 //
 // Lateness is the cycle record's start time minus its deadline. The shell sleeps to absolute
-// deadlines one period apart from the first (daemon/shell/PeriodScheduler.hpp) and skips the ones
+// deadlines one period apart from the first (realtime/PeriodScheduler.hpp) and skips the ones
 // an overrun passed, so cycle n (numbered from 0) woke for deadline first + (n + missed_n)
 // periods, missed_n being the missed periods its record carries. The record's time is read a few
 // hundred nanoseconds after the wake-up, which the lateness includes.
 #include <array>
 #include <cstdint>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 #include "telemetry/RecordMapping.hpp"
 
 namespace qrecover::telemetry {

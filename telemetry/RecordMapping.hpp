@@ -1,10 +1,10 @@
 #pragma once
-// The loop's records (daemon/core/Records.hpp) as the DDS types of telemetry/qrecover_msgs.idl.
+// The loop's records (records/Records.hpp) as the DDS types of telemetry/qrecover_msgs.idl.
 // Plain field copies: no allocation (the strings are bounded char arrays).
 #include <cstdint>
 
-#include "daemon/core/Records.hpp"
 #include "qrecover_msgs.h"
+#include "records/Records.hpp"
 
 namespace qrecover::telemetry {
 

@@ -13,4 +13,6 @@ qrecover_target_defaults(qrecover_command)
 # Public: CommandServer's interface takes the config's Command section and runs a std::thread.
 target_link_libraries(qrecover_command PUBLIC qrecover_config Threads::Threads)
 # Records.cpp's names of states and reasons are the protocol's words too.
+target_link_libraries(qrecover_command PUBLIC qrecover_records)
+# CommandDispatcher.cpp checks its queue budget against the loop core's command limit.
 target_link_libraries(qrecover_command PRIVATE qrecover_loop_core)

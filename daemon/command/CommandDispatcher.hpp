@@ -17,8 +17,8 @@
 
 #include "daemon/command/CommandProtocol.hpp"
 #include "daemon/command/StatusBoard.hpp"
-#include "daemon/core/Command.hpp"
 #include "daemon/rt/SpscRing.hpp"
+#include "records/Command.hpp"
 
 namespace qrecover::daemon {
 

@@ -54,7 +54,7 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

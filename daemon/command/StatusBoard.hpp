@@ -16,7 +16,7 @@
 #include <mutex>
 #include <optional>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

@@ -8,11 +8,11 @@ add_library(qrecover_loop_core STATIC
   ImuSampleStage.cpp
   LoopCore.cpp
   RecoveryGuard.cpp
-  Records.cpp
   SetpointStream.cpp
   VehicleStateMachine.cpp)
 qrecover_target_defaults(qrecover_loop_core)
 # qrecover_config only for loopCoreConfigFrom; step() touches none of it.
 target_link_libraries(qrecover_loop_core PUBLIC
-  qrecover_esc_link qrecover_spi qrecover_estimation qrecover_control qrecover_config
+  qrecover_records qrecover_esc_link qrecover_spi qrecover_estimation qrecover_control
+  qrecover_config
   Eigen3::Eigen)

@@ -10,7 +10,7 @@
 #include <cstdint>
 
 #include "daemon/core/Ports.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

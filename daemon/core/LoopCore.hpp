@@ -47,18 +47,18 @@
 #include "control/AttitudeThrustController.hpp"
 #include "control/FlightModes.hpp"
 #include "daemon/core/CanMonitor.hpp"
-#include "daemon/core/Command.hpp"
 #include "daemon/core/EscMonitor.hpp"
 #include "daemon/core/ExpectedThrust.hpp"
 #include "daemon/core/ImuSource.hpp"
 #include "daemon/core/PeriodicSchedule.hpp"
 #include "daemon/core/Ports.hpp"
-#include "daemon/core/Records.hpp"
 #include "daemon/core/SetpointStream.hpp"
 #include "daemon/core/StageObserver.hpp"
 #include "daemon/core/VehicleStateMachine.hpp"
 #include "daemon/rt/SpscRing.hpp"
 #include "estimation/HoverThrustEstimator.hpp"
+#include "records/Command.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

@@ -5,7 +5,7 @@
 // block, allocate or make a system call beyond their one job (reading a vDSO clock, a CAN write).
 #include <cstdint>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

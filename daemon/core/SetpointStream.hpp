@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "daemon/core/Command.hpp"
+#include "records/Command.hpp"
 
 namespace qrecover::daemon {
 

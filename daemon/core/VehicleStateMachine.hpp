@@ -24,9 +24,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "daemon/core/Command.hpp"
 #include "daemon/core/Ports.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Command.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "daemon/shell/TestFaults.hpp"
+#include "realtime/TestFaults.hpp"
 
 namespace qrecover::daemon {
 

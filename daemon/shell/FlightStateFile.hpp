@@ -32,8 +32,8 @@
 #include <string>
 #include <string_view>
 
-#include "daemon/core/Command.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Command.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

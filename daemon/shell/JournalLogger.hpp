@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "daemon/shell/RecordConsumer.hpp"
+#include "records/RecordConsumer.hpp"
 
 namespace qrecover::daemon {
 

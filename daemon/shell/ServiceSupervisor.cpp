@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "daemon/shell/JournalLogger.hpp"
-#include "daemon/shell/MonotonicClock.hpp"
+#include "realtime/MonotonicClock.hpp"
 
 namespace qrecover::daemon {
 namespace {

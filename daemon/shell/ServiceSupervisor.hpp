@@ -27,8 +27,8 @@
 #include <string>
 #include <thread>
 
-#include "daemon/core/Records.hpp"
 #include "daemon/shell/FlightStateFile.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

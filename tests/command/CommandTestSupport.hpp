@@ -16,8 +16,8 @@
 
 #include "daemon/command/Fd.hpp"
 #include "daemon/command/StatusBoard.hpp"
-#include "daemon/core/Command.hpp"
 #include "daemon/rt/SpscRing.hpp"
+#include "records/Command.hpp"
 
 namespace qrecover::daemon::testing {
 

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "daemon/core/Ports.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon::test {
 

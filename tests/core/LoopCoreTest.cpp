@@ -12,7 +12,7 @@
 #include "can/dronecan/FrameId.hpp"
 #include "can/dronecan/MessageCodec.hpp"
 #include "daemon/core/LoopCore.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 #include "tests/core/CollectingSink.hpp"
 #include "tests/core/LoopHarness.hpp"
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "daemon/core/Records.hpp"
 #include "daemon/core/VehicleStateMachine.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 namespace {

@@ -68,11 +68,12 @@ set_tests_properties(qrecoverd_refuses_to_start_without_realtime
 
 qrecover_add_gtest(period_scheduler_test
   SOURCES period_scheduler_test.cpp
+  LIBS qrecover_realtime
   LABELS unit)
 
 qrecover_add_gtest(cycle_csv_recorder_test
   SOURCES cycle_csv_recorder_test.cpp
-  LIBS qrecover_shell
+  LIBS qrecover_records
   LABELS unit)
 
 # The flight-state file and the systemd service thread's decisions (watchdog, READY, STATUS).

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 
 namespace qrecover::daemon {
 namespace {

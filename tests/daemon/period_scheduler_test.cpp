@@ -2,7 +2,7 @@
 // counted, overrun deadlines skipped and counted, never a catch-up burst.
 #include <gtest/gtest.h>
 
-#include "daemon/shell/PeriodScheduler.hpp"
+#include "realtime/PeriodScheduler.hpp"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 #include "tools/recorder/FlightRecorder.hpp"
 #include "tools/recorder/RecorderOptions.hpp"
 

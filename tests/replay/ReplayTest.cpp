@@ -13,7 +13,7 @@
 
 #include "config/ShippedConfigFile.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tools/plant/Scenario.hpp"
 #include "tools/replay/Recording.hpp"

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "config/Config.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 #include "tools/sim/ClosedLoopSim.hpp"
 #include "tools/sim/Experiment.hpp"
 

@@ -8,7 +8,7 @@ target_link_libraries(telemetry_listener PRIVATE qrecover_msgs)
 
 qrecover_add_gtest(telemetry_test
   SOURCES dds_publisher_test.cpp dds_start_test.cpp dds_telemetry_test.cpp loop_health_test.cpp
-  LIBS qrecover_telemetry qrecover_shell
+  LIBS qrecover_telemetry qrecover_realtime
   LABELS unit)
 target_compile_definitions(telemetry_test PRIVATE QRECOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

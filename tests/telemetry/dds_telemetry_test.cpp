@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "daemon/rt/SpscRing.hpp"
-#include "daemon/shell/TelemetryThread.hpp"
+#include "realtime/TelemetryThread.hpp"
 #include "telemetry/DdsTelemetry.hpp"
 #include "tests/telemetry/PortSquatter.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::testing {
 

@@ -59,7 +59,8 @@ qrecover_test_uses_hooks(daemon_vcan_test)
 # allow-list (seccomp), no allocation and no page fault after warm-up.
 qrecover_add_gtest(loop_realtime_vcan_test
   SOURCES loop_realtime_test.cpp
-  LIBS qrecover_shell qrecover_test_support qrecover_alloc_counter
+  LIBS qrecover_realtime qrecover_esc_link_config qrecover_can qrecover_spidev qrecover_config
+    qrecover_test_support qrecover_alloc_counter
   LABELS vcan)
 target_compile_definitions(loop_realtime_vcan_test PRIVATE
   QRECOVER_EMU_PATH="$<TARGET_FILE:qrecover-emu>")
@@ -68,7 +69,7 @@ add_dependencies(loop_realtime_vcan_test qrecover-emu)
 # What the shell asks of the kernel (CPU wake-up latency, memory locking) on a Debian kernel.
 qrecover_add_gtest(realtime_setup_vcan_test
   SOURCES realtime_setup_test.cpp
-  LIBS qrecover_shell
+  LIBS qrecover_realtime
   LABELS vcan)
 
 # The IMU path end to end: qrecover-emu's ICM-42688-P served as spidev (CUSE) in a prescribed

@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <string>
 
-#include "daemon/shell/RealtimeSetup.hpp"
+#include "realtime/RealtimeSetup.hpp"
 
 namespace {
 

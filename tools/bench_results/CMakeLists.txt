@@ -43,7 +43,7 @@ target_link_libraries(qrecover-control-bench PRIVATE
 # times (tools/qrecover-bench sets it beside cyclictest).
 add_library(qrecover_loop_bench STATIC LoopBench.cpp)
 qrecover_target_defaults(qrecover_loop_bench)
-target_link_libraries(qrecover_loop_bench PUBLIC qrecover_shell qrecover_telemetry qrecover_sim Threads::Threads)
+target_link_libraries(qrecover_loop_bench PUBLIC qrecover_realtime qrecover_telemetry qrecover_sim Threads::Threads)
 
 add_executable(qrecover-loop-bench loop_latency_bench.cpp)
 qrecover_target_defaults(qrecover-loop-bench)

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 
 namespace qrecover::recorder {
 namespace {

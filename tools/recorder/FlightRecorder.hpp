@@ -1,7 +1,7 @@
 #pragma once
 // The recorder's files: every cycle and every event of qrecoverd's telemetry into a directory,
 // one pair of files per flight and part:
-//   qrecover-NNNNNN.csv         cycles, in the cycle CSV of daemon/shell/CycleCsvRecorder.hpp
+//   qrecover-NNNNNN.csv         cycles, in the cycle CSV of records/CycleCsvRecorder.hpp
 //                               (qrecover-replay and qrecover-plot read it); '#' lines are the
 //                               header (the daemon's Info_: version, config and guard hashes,
 //                               the clock mapping) and notes (gaps, info updates)
@@ -32,7 +32,7 @@
 #include <utility>
 #include <vector>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::recorder {
 

@@ -2,7 +2,7 @@
 add_library(qrecover_replay STATIC Recording.cpp Replay.cpp ReplayPorts.cpp)
 qrecover_target_defaults(qrecover_replay)
 target_link_libraries(qrecover_replay PUBLIC
-  qrecover_loop_core qrecover_cycle_csv qrecover_esc_link_config)
+  qrecover_loop_core qrecover_records qrecover_esc_link_config)
 
 add_executable(qrecover-replay qrecover_replay_main.cpp)
 qrecover_target_defaults(qrecover-replay)

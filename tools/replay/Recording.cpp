@@ -2,7 +2,7 @@
 
 #include <fstream>
 
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 
 namespace qrecover::replay {
 

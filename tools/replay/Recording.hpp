@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::replay {
 

@@ -9,7 +9,7 @@
 
 #include "config/Config.hpp"
 #include "control/FlightModes.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::replay {
 

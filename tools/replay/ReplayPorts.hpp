@@ -17,7 +17,7 @@
 #include "can/dronecan/TransferId.hpp"
 #include "can/esc/EscLink.hpp"
 #include "daemon/core/ImuSampleStage.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::replay {
 

@@ -4,10 +4,10 @@
 add_library(qrecover_sim STATIC ClosedLoopSim.cpp Experiment.cpp)
 qrecover_target_defaults(qrecover_sim)
 target_link_libraries(qrecover_sim PUBLIC
-  qrecover_loop_core qrecover_vehicle_emulator qrecover_emulator qrecover_esc_link_config
+  qrecover_loop_core qrecover_realtime qrecover_vehicle_emulator qrecover_emulator qrecover_esc_link_config
   qrecover_can_memory qrecover_shipped_config_file)
 
 add_executable(qrecover-sim qrecover_sim_main.cpp)
 qrecover_target_defaults(qrecover-sim)
-# qrecover_shell for --record: the daemon's own CSV writer, so the columns are the daemon's.
-target_link_libraries(qrecover-sim PRIVATE qrecover_sim qrecover_config qrecover_shell)
+# qrecover_records for --record: the daemon's own CSV writer, so the columns are the daemon's.
+target_link_libraries(qrecover-sim PRIVATE qrecover_sim qrecover_config qrecover_records)

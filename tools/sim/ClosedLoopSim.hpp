@@ -33,7 +33,7 @@
 #include "daemon/core/Ports.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/rt/SpscRing.hpp"
-#include "daemon/shell/PeriodScheduler.hpp"
+#include "realtime/PeriodScheduler.hpp"
 #include "tools/emulator/EscBank.hpp"
 #include "tools/emulator/FaultInjector.hpp"
 #include "tools/emulator/FaultyCanTransport.hpp"

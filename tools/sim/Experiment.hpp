@@ -16,8 +16,8 @@
 #include "config/Config.hpp"
 #include "config/ShippedConfigFile.hpp"
 #include "control/FlightModes.hpp"
-#include "daemon/core/Command.hpp"
-#include "daemon/core/Records.hpp"
+#include "records/Command.hpp"
+#include "records/Records.hpp"
 #include "tools/plant/Quadrotor.hpp"
 #include "tools/plant/Scenario.hpp"
 

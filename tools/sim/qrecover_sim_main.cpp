@@ -13,7 +13,7 @@
 #include "config/Config.hpp"
 #include "config/ConfigReport.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 #include "tools/plant/GroundTruthCsv.hpp"
 #include "tools/sim/Experiment.hpp"
 

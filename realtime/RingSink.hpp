@@ -2,8 +2,8 @@
 // The loop core's output in the daemon: records into the SPSC ring, never
 // blocking; a full ring drops the record and the ring counts it.
 #include "daemon/core/Ports.hpp"
-#include "daemon/core/Records.hpp"
 #include "daemon/rt/SpscRing.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

@@ -1,4 +1,4 @@
-#include "daemon/shell/CycleCsvRecorder.hpp"
+#include "records/CycleCsvRecorder.hpp"
 
 #include <charconv>
 #include <cinttypes>

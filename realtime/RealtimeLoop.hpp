@@ -13,9 +13,9 @@
 #include <cerrno>
 #include <cstdint>
 
-#include "daemon/shell/MonotonicClock.hpp"
-#include "daemon/shell/PeriodScheduler.hpp"
-#include "daemon/shell/TestFaults.hpp"
+#include "realtime/MonotonicClock.hpp"
+#include "realtime/PeriodScheduler.hpp"
+#include "realtime/TestFaults.hpp"
 
 namespace qrecover::daemon {
 

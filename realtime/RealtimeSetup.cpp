@@ -1,4 +1,4 @@
-#include "daemon/shell/RealtimeSetup.hpp"
+#include "realtime/RealtimeSetup.hpp"
 
 #include <fcntl.h>
 #include <malloc.h>

@@ -1,4 +1,4 @@
-#include "daemon/shell/TelemetryThread.hpp"
+#include "realtime/TelemetryThread.hpp"
 
 #include <pthread.h>
 #include <sched.h>

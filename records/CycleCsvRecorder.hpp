@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "daemon/shell/RecordConsumer.hpp"
+#include "records/RecordConsumer.hpp"
 
 namespace qrecover::daemon {
 

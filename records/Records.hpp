@@ -10,7 +10,7 @@
 #include <type_traits>
 
 #include "control/FlightModeTypes.hpp"
-#include "daemon/core/Command.hpp"
+#include "records/Command.hpp"
 
 namespace qrecover::daemon {
 

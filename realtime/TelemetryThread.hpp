@@ -6,9 +6,9 @@
 #include <thread>
 #include <vector>
 
-#include "daemon/core/Records.hpp"
 #include "daemon/rt/SpscRing.hpp"
-#include "daemon/shell/RecordConsumer.hpp"
+#include "records/RecordConsumer.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Something on the normal-priority side that takes the loop's records: the
 // journal, the command socket's status board, later DDS.
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 

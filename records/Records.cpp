@@ -1,4 +1,4 @@
-#include "daemon/core/Records.hpp"
+#include "records/Records.hpp"
 
 namespace qrecover::daemon {
 
