@@ -12,3 +12,4 @@ add_library(qrecover_control STATIC
   ThrustAllocation.cpp)
 qrecover_target_defaults(qrecover_control)
 target_link_libraries(qrecover_control PUBLIC Eigen3::Eigen)
+add_subdirectory(from_config)

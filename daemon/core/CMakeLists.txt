@@ -14,5 +14,5 @@ qrecover_target_defaults(qrecover_loop_core)
 # qrecover_config only for loopCoreConfigFrom; step() touches none of it.
 target_link_libraries(qrecover_loop_core PUBLIC
   qrecover_records qrecover_esc_link qrecover_spi qrecover_estimation qrecover_control
-  qrecover_config
+  qrecover_control_from_config qrecover_config
   Eigen3::Eigen)

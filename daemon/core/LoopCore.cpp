@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "can/dronecan/RawCommand.hpp"
+#include "control/from_config/ControllerFromConfig.hpp"
 
 namespace qrecover::daemon {
 namespace {
@@ -47,9 +48,9 @@ Setpoint levelHover(float collective_thrust) noexcept {
 
 LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   LoopCoreConfig core;
-  // The schema bounds idle_throttle to [0, 0.3]: the product fits int14 and the cast is exact.
-  core.idle_command = static_cast<std::int16_t>(
-      std::lround(config.esc.idle_throttle * double{dronecan::RawCommand::kCommandMax}));
+  // The controllers (control/from_config), and the idle floor they fly as the ESCs' idle.
+  core.controller = control::attitudeThrustConfigFrom(config);
+  core.idle_command = core.controller.airframe.idle_raw;
   core.arming_status_period_ns = periodNsOf(config.can.arming_status_rate_hz);
   core.node_status_period_ns = periodNsOf(config.can.node_status_rate_hz);
   core.setpoint_timeout_ns = std::int64_t{config.command.setpoint_timeout_ms} * kNsPerMs;
@@ -63,49 +64,12 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   core.hover_thrust_n = config.airframe.mass_kg * kStandardGravityM_s2;
   core.hover_thrust.nominal_hover_n = core.hover_thrust_n;
 
-  // The controllers: the shipped profiles with the airframe and the gains of the config; the
-  // baseline (recovery off) flies PX4-like limits in both profiles.
-  control::AttitudeThrustConfig c = config.recovery.enabled
-                                        ? control::defaultAttitudeThrustConfig()
-                                        : control::baselineAttitudeThrustConfig();
-  c.airframe.mass_kg = config.airframe.mass_kg;
-  c.airframe.inertia_kg_m2 = {config.airframe.inertia_kg_m2[0], config.airframe.inertia_kg_m2[1],
-                              config.airframe.inertia_kg_m2[2]};
-  c.airframe.arm_length_m = config.airframe.arm_length_m;
-  c.airframe.max_thrust_per_motor_n = config.airframe.max_thrust_per_motor_n;
-  c.airframe.yaw_torque_per_thrust_m = config.airframe.yaw_torque_per_thrust_m;
-  c.airframe.idle_raw = core.idle_command;
-  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   const auto& n = config.control;
-  for (control::ControlProfileParams* profile : {&c.normal, &c.recovery}) {
-    profile->rate_gain_1_s = {n.rate_gain[0], n.rate_gain[1], n.rate_gain[2]};
-  }
-  c.normal.attitude_gain_1_s = {n.attitude_gain[0], n.attitude_gain[1], n.attitude_gain[2]};
-  c.normal.rate_limit_rad_s = {n.rate_limit_deg_s[0] * kDegToRad, n.rate_limit_deg_s[1] * kDegToRad,
-                               n.rate_limit_deg_s[2] * kDegToRad};
-  c.normal.yaw_weight = n.yaw_weight;
-  for (control::ControlProfileParams* profile : {&c.normal, &c.recovery}) {
-    profile->rate_integral_gain_1_s2 = {n.rate_integral_gain[0], n.rate_integral_gain[1],
-                                        n.rate_integral_gain[2]};
-    profile->rate_integral_limit_n_m = {n.rate_integral_limit_n_m[0], n.rate_integral_limit_n_m[1],
-                                        n.rate_integral_limit_n_m[2]};
-  }
   core.hover_thrust.min_ratio = n.hover_thrust_min_ratio;
   core.hover_thrust.max_ratio = n.hover_thrust_max_ratio;
   core.hover_thrust.process_noise_1_sqrt_s = n.hover_thrust_drift;
-  if (config.recovery.enabled) {
-    const auto& r = config.recovery;
-    c.recovery.attitude_gain_1_s.x() = r.attitude_gain;
-    c.recovery.attitude_gain_1_s.y() = r.attitude_gain;
-    c.recovery.rate_limit_rad_s.x() = r.rate_limit_deg_s * kDegToRad;
-    c.recovery.rate_limit_rad_s.y() = r.rate_limit_deg_s * kDegToRad;
-    c.recovery.rate_gain_1_s.x() = r.rate_gain;
-    c.recovery.rate_gain_1_s.y() = r.rate_gain;
-  } else {
-    c.recovery = c.normal;
-  }
-  core.controller = c;
   core.recovery_enabled = config.recovery.enabled;
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
   core.modes.collision_max_s = config.recovery.collision_max_s;
   core.modes.idling_timeout_s = config.recovery.idling_timeout_s;
   core.modes.target_tilt_rad = config.recovery.target_tilt_deg * kDegToRad;

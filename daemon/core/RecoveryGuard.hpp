@@ -1,8 +1,7 @@
 #pragma once
-// The recovery guard as the config defines it: the per-axis closed-loop model the capture set is
-// computed for (qrecover-reach, tools/reach/RecoveryProblems.hpp), the parameters a guard table
-// must carry to be used with this config, and the loader qrecoverd and the in-process simulation
-// call at start (docs/REACHABILITY.md).
+// The recovery guard's loader, which qrecoverd and the in-process simulation call at start: the
+// table of the config, checked against the model and the parameters it must have been computed
+// for (control/from_config/ControllerFromConfig.hpp; docs/REACHABILITY.md).
 //
 // Start-up only: loadRecoveryGuard reads the file and allocates; the loop then only evaluates the
 // table (control::GuardTable::value, allocation-free).
@@ -15,34 +14,6 @@
 #include "control/GuardTable.hpp"
 
 namespace qrecover::daemon {
-
-/// One tilt axis under the recovery controller, in SI units (rad, s), as the loop core runs it.
-struct RecoveryAxisModel {
-  double attitude_gain_1_s = 0.0;         ///< k of eq. 15, recovery profile [1/s]
-  double rate_gain_1_s = 0.0;             ///< k_r of eq. 17 [1/s]
-  double rate_limit_rad_s = 0.0;          ///< recovery rate limit [rad/s]
-  double accel_limit_rad_s2 = 0.0;        ///< roll/pitch torque limit over J [rad/s^2]
-  double torque_error = 0.0;              ///< relative torque error bound [-]
-  double disturbance_accel_rad_s2 = 0.0;  ///< torque disturbance bound over J [rad/s^2]
-  double hysteresis_tilt_rad = 0.0;       ///< tilt above which the controller's way is held [rad]
-  double coast_s = 0.0;          ///< the motor lag: the guard evaluates the set this much later [s]
-  double target_tilt_rad = 0.0;  ///< recovery target set, tilt half width [rad]
-  double target_rate_rad_s = 0.0;  ///< recovery target set, rate half width [rad/s]
-  double horizon_s = 0.0;          ///< target reached within this, coast included [s]
-  int tilt_nodes = 0;
-  int rate_nodes = 0;
-  double rate_max_rad_s = 0.0;  ///< the grid's rate axis is [-this, this] [rad/s]
-
-  bool operator==(const RecoveryAxisModel&) const = default;
-};
-
-/// The model of axis 0 (roll) or 1 (pitch) for this config.
-RecoveryAxisModel recoveryAxisModel(const config::Config& config, int axis);
-
-/// The names and values a recovery guard table records and the loader compares: the gains and
-/// airframe values of both axes' models (config key names where there is one) and the
-/// [reachability] section.
-std::vector<control::GuardParameter> recoveryGuardParameters(const config::Config& config);
 
 /// Where the table of `config` is: reachability.guard_table as is if absolute, else in the folder
 /// of `config_file` (on the vehicle /etc/qrecover/, where the package puts both). A program that

@@ -2,7 +2,7 @@
 # motor model, the closed loop over 10,000 attitudes, and the allocation-free proof.
 qrecover_add_gtest(control_test
   SOURCES AttitudeControllerTest.cpp ClosedLoopTest.cpp FlightModesTest.cpp GuardTableTest.cpp
-    ThrustAllocationTest.cpp
+    RecoveryAxisModelTest.cpp ThrustAllocationTest.cpp
   LIBS qrecover_control
   LABELS unit)
 

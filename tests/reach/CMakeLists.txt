@@ -27,7 +27,7 @@ target_compile_definitions(recovery_guard_test PRIVATE
 # table's set against the table's worst-case disturbance.
 qrecover_add_gtest(lag_model_test
   SOURCES LagModelTest.cpp
-  LIBS qrecover_reach_recovery qrecover_shipped_config_file
+  LIBS qrecover_reach_recovery qrecover_loop_core qrecover_shipped_config_file
   LABELS unit)
 
 # qrecover-reach regenerates the shipped guard table bit for bit from the shipped config, with

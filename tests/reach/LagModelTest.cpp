@@ -60,7 +60,7 @@ State rk4(const systems::RecoveryAxisWithLag<double>& model, const State& x,
 // command-independent torque and the torque error is the table's worst (it raises G fastest);
 // the held way inside the band is `held`.
 double timeToTarget(const systems::RecoveryAxisWithLag<double>& model,
-                    const control::GuardTable& table, const daemon::RecoveryAxisModel& m, State x,
+                    const control::GuardTable& table, const control::RecoveryAxisModel& m, State x,
                     double held, double dtilt, double drate) {
   constexpr double kStep = 0.25e-3;
   for (double t = 0.0; t <= m.horizon_s; t += kStep) {
@@ -81,7 +81,7 @@ double timeToTarget(const systems::RecoveryAxisWithLag<double>& model,
 
 // From every `stride`-th node of the table's set along each axis.
 LagFlights flyTheTableSet(const config::Config& config, double lag_s, std::size_t stride) {
-  const daemon::RecoveryAxisModel m = daemon::recoveryAxisModel(config, 0);
+  const control::RecoveryAxisModel m = control::recoveryAxisModel(config, 0);
   const systems::RecoveryAxisWithLag<double> model(recoveryAxisParams(m), lag_s);
   const daemon::RecoveryGuardLoad load =
       daemon::loadRecoveryGuard(config, qrecover::config::shippedConfigFile());
@@ -125,7 +125,7 @@ LagFlights flyTheTableSet(const config::Config& config, double lag_s, std::size_
 
 TEST(LagModel, TheLagAsAThirdStateReachesTheTargetFromTheTablesSet) {
   const config::Config config = config::defaults();
-  const double lag_s = daemon::recoveryAxisModel(config, 0).coast_s;
+  const double lag_s = control::recoveryAxisModel(config, 0).coast_s;
   const LagFlights f = flyTheTableSet(config, lag_s, 2);
   std::printf(
       "motor lag as a third state (tau = %.3f s), worst-case disturbance of the table: %d of %d "
@@ -139,7 +139,7 @@ TEST(LagModel, TheLagAsAThirdStateReachesTheTargetFromTheTablesSet) {
 // miss the target.
 TEST(LagModel, MotorsFarSlowerThanTheTableAssumesMissFromSomeStates) {
   const config::Config config = config::defaults();
-  const double lag_s = 4.0 * daemon::recoveryAxisModel(config, 0).coast_s;
+  const double lag_s = 4.0 * control::recoveryAxisModel(config, 0).coast_s;
   const LagFlights f = flyTheTableSet(config, lag_s, 6);
   std::printf("motor lag %.3f s: %d of %d states reached the target\n", lag_s, f.reached, f.flown);
   EXPECT_LT(f.reached, f.flown);

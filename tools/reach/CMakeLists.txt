@@ -37,12 +37,12 @@ qrecover_target_defaults(qrecover_reach)
 target_compile_options(qrecover_reach PUBLIC -ffp-contract=off PRIVATE -O3)
 target_link_libraries(qrecover_reach PUBLIC Threads::Threads)
 
-# The quadrotor's recovery sets and the daemon's guard table from a config (the model's
-# constants come from the loop core's own configuration, daemon/core/RecoveryGuard).
+# The quadrotor's recovery sets and the daemon's guard table from a config (the model and its
+# constants: control/RecoveryAxisModel.hpp and control/from_config, which the loop core uses too).
 add_library(qrecover_reach_recovery STATIC RecoverySets.cpp Png.cpp)
 qrecover_target_defaults(qrecover_reach_recovery)
 target_compile_options(qrecover_reach_recovery PRIVATE -O3)
-target_link_libraries(qrecover_reach_recovery PUBLIC qrecover_reach qrecover_loop_core qrecover_config
+target_link_libraries(qrecover_reach_recovery PUBLIC qrecover_reach qrecover_control_from_config qrecover_config
   PRIVATE PNG::PNG)
 
 add_executable(qrecover-reach qrecover_reach_main.cpp)

@@ -1,6 +1,6 @@
 #pragma once
 // The quadrotor's per-axis sets (docs/REACHABILITY.md), from the model the config defines
-// (daemon::RecoveryAxisModel, converted by the CLI):
+// (control::RecoveryAxisModel, converted by the CLI):
 //   recoveryCapture  the recovery capture set: states from which the recovery controller brings
 //                    one tilt axis into the recovery target set (|theta| <= target_tilt,
 //                    |omega| <= target_rate) within horizon - coast, whatever the disturbance

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "daemon/core/RecoveryGuard.hpp"
+#include "control/from_config/ControllerFromConfig.hpp"
 #include "tools/reach/GuardTableWriter.hpp"
 #include "tools/reach/RecoveryProblems.hpp"
 
@@ -35,7 +35,7 @@ std::size_t countBoth(const std::vector<float>& a, const std::vector<float>& b) 
 
 }  // namespace
 
-systems::RecoveryAxisParams recoveryAxisParams(const daemon::RecoveryAxisModel& m) {
+systems::RecoveryAxisParams recoveryAxisParams(const control::RecoveryAxisModel& m) {
   systems::RecoveryAxisParams p;
   p.attitude_gain_1_s = m.attitude_gain_1_s;
   p.rate_gain_1_s = m.rate_gain_1_s;
@@ -49,8 +49,8 @@ systems::RecoveryAxisParams recoveryAxisParams(const daemon::RecoveryAxisModel& 
 
 RecoverySets computeRecoverySets(const config::Config& config, std::size_t threads,
                                  bool with_idling) {
-  const daemon::RecoveryAxisModel roll = daemon::recoveryAxisModel(config, 0);
-  const daemon::RecoveryAxisModel pitch = daemon::recoveryAxisModel(config, 1);
+  const control::RecoveryAxisModel roll = control::recoveryAxisModel(config, 0);
+  const control::RecoveryAxisModel pitch = control::recoveryAxisModel(config, 1);
   if (!(roll == pitch)) {
     throw std::invalid_argument(
         "roll and pitch differ (inertia or rate gain): one table serves both axes, so they must "
@@ -77,7 +77,7 @@ RecoverySets computeRecoverySets(const config::Config& config, std::size_t threa
   sets.guard = guardFromCapture(*capture.grid, solution.value, roll.coast_s);
 
   GuardTableInfo info{capture.system, capture.name, {}};
-  for (const control::GuardParameter& p : daemon::recoveryGuardParameters(config)) {
+  for (const control::GuardParameter& p : control::recoveryGuardParameters(config)) {
     info.parameters.emplace_back(p.name, p.value);
   }
   Solution<float> table_values = solution;

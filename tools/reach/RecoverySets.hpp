@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "config/Config.hpp"
-#include "daemon/core/RecoveryGuard.hpp"
+#include "control/from_config/ControllerFromConfig.hpp"
 #include "tools/reach/Grid.hpp"
 #include "tools/reach/Png.hpp"
 #include "tools/reach/RecoveryProblems.hpp"
@@ -29,8 +29,8 @@ struct RecoverySets {
   RecoveryTarget target;
 };
 
-/// The solver's per-axis model from the loop core's (daemon::recoveryAxisModel).
-systems::RecoveryAxisParams recoveryAxisParams(const daemon::RecoveryAxisModel& model);
+/// The solver's per-axis model from the loop core's (control::recoveryAxisModel).
+systems::RecoveryAxisParams recoveryAxisParams(const control::RecoveryAxisModel& model);
 
 /// Throws std::invalid_argument if roll and pitch would need different tables.
 RecoverySets computeRecoverySets(const config::Config& config, std::size_t threads,

@@ -1,43 +1,16 @@
 #pragma once
-// One tilt axis (roll or pitch) of the vehicle under the shipped recovery controller, closed
-// loop, in the guard's tilt coordinates (control::tiltCoordinates; docs/REACHABILITY.md):
-//   theta' = omega
-//   omega' = a_c(theta, omega) + e(theta, omega) d1 + h(theta) d2,   |d1|, |d2| <= 1
-// with the controller's commanded angular acceleration (eq. 15 then eq. 17 divided by J; the
-// gyroscopic term of eq. 17 cancels the plant's, so it drops out per axis)
-//   omega_des = clamp(-2 k sin(theta/2), -rate_limit, rate_limit)
-//   a_c       = clamp(k_r (omega_des - omega), -accel_limit, accel_limit)
-// accel_limit = torque limit / J of the axis (the allocation's roll/pitch differential over the
-// idle floor to full thrust). The disturbance has no control to fight: the controller is fixed,
-// the disturbance maximises (capture roles; the dummy control has zero gain).
-//   e = disturbance_accel + torque_error |a_c|: torque model error (thrust map, inertia, the
-//       motor lag's phase after the first torque rise, cross-axis coupling) and a torque
-//       bound on top;
-//   h: inside the sign hysteresis band (|theta| > hysteresis_tilt, near upside down) the
-//       controller holds the way it turned before, which this model does not know: omega_des
-//       is then either +-2 k sin(|theta|/2), chosen by the disturbance (centre 0, h its half
-//       range times k_r).
-// The first torque rise from the equal idling thrusts (motor lag) is not in here: the guard
-// table evaluates this set after a coast of the lag's time constant (RecoveryProblems.hpp).
-#include <algorithm>
+// The recovery-axis model (control/RecoveryAxisModel.hpp: the equations and their version) as a
+// system of the solver: state (theta, omega), no control (the controller is fixed, the dummy
+// control has zero gain), the two disturbances d1, d2 in [-1, 1] maximising (capture roles).
 #include <array>
-#include <cmath>
 
+#include "control/RecoveryAxisModel.hpp"
 #include "tools/reach/Dynamics.hpp"
 #include "tools/reach/Sets.hpp"
 
 namespace qrecover::reach::systems {
 
-/// The per-axis closed loop's constants, in SI units (rad, s).
-struct RecoveryAxisParams {
-  double attitude_gain_1_s = 8.0;       ///< k, eq. 15 [1/s]
-  double rate_gain_1_s = 20.0;          ///< k_r, eq. 17 [1/s]
-  double rate_limit_rad_s = 17.4533;    ///< omega_des limit [rad/s]
-  double accel_limit_rad_s2 = 1095.0;   ///< torque limit / J [rad/s^2]
-  double torque_error = 0.3;            ///< relative [-]
-  double disturbance_accel_rad_s2 = 0;  ///< torque bound / J [rad/s^2]
-  double hysteresis_tilt_rad = 2.94;    ///< 2 acos(band): the band starts here [rad]
-};
+using control::RecoveryAxisParams;
 
 template <class Real>
 class RecoveryAxis : public ControlAndDisturbanceAffine<RecoveryAxis<Real>, Real, 2, 1, 2,
@@ -48,50 +21,26 @@ class RecoveryAxis : public ControlAndDisturbanceAffine<RecoveryAxis<Real>, Real
  public:
   explicit RecoveryAxis(const RecoveryAxisParams& params)
       : Base(symmetricBox<Real, 1>({Real(0)}), symmetricBox<Real, 2>({Real(1), Real(1)})),
-        k_(static_cast<Real>(params.attitude_gain_1_s)),
-        kr_(static_cast<Real>(params.rate_gain_1_s)),
-        rate_limit_(static_cast<Real>(params.rate_limit_rad_s)),
-        accel_limit_(static_cast<Real>(params.accel_limit_rad_s2)),
-        torque_error_(static_cast<Real>(params.torque_error)),
-        disturbance_(static_cast<Real>(params.disturbance_accel_rad_s2)),
-        band_tilt_(static_cast<Real>(params.hysteresis_tilt_rad)) {}
+        model_(params) {}
 
   /// The controller's commanded angular acceleration a_c at (theta, omega), outside the band.
   [[nodiscard]] Real commandedAcceleration(Real theta, Real omega) const {
-    const Real rate_des =
-        std::clamp(Real(-2) * k_ * std::sin(theta / Real(2)), -rate_limit_, rate_limit_);
-    return std::clamp(kr_ * (rate_des - omega), -accel_limit_, accel_limit_);
+    return model_.commandedAcceleration(theta, omega);
   }
 
   std::array<Real, 2> drift(const std::array<Real, 2>& x) const {
-    if (inBand(x[0])) {
-      return {x[1], std::clamp(-kr_ * x[1], -accel_limit_, accel_limit_)};
-    }
-    return {x[1], commandedAcceleration(x[0], x[1])};
+    return {x[1], model_.acceleration(x[0], x[1])};
   }
   std::array<std::array<Real, 1>, 2> controlGain(const std::array<Real, 2>&) const {
     return {{{Real(0)}, {Real(0)}}};
   }
   std::array<std::array<Real, 2>, 2> disturbanceGain(const std::array<Real, 2>& x) const {
-    const Real held = inBand(x[0]) ? heldHalfRange(x[0]) : Real(0);
-    const Real base = inBand(x[0]) ? kr_ * std::abs(x[1]) : std::abs(drift(x)[1]);
-    return {{{Real(0), Real(0)}, {disturbance_ + torque_error_ * (base + held), held}}};
+    const std::array<Real, 2> gains = model_.disturbanceGains(x[0], x[1]);
+    return {{{Real(0), Real(0)}, {gains[0], gains[1]}}};
   }
 
  private:
-  [[nodiscard]] bool inBand(Real theta) const { return std::abs(theta) > band_tilt_; }
-  /// k_r times the held rate setpoint's magnitude inside the band.
-  [[nodiscard]] Real heldHalfRange(Real theta) const {
-    return kr_ * std::min(Real(2) * k_ * std::abs(std::sin(theta / Real(2))), rate_limit_);
-  }
-
-  Real k_;
-  Real kr_;
-  Real rate_limit_;
-  Real accel_limit_;
-  Real torque_error_;
-  Real disturbance_;
-  Real band_tilt_;
+  control::RecoveryAxisDynamics<Real> model_;
 };
 
 }  // namespace qrecover::reach::systems
