@@ -1,6 +1,7 @@
 # Unit tests run on the host; tests labelled `vcan` run in the test VM.
 add_subdirectory(support)
 add_subdirectory(config)
+add_subdirectory(layers)
 add_subdirectory(dronecan)
 add_subdirectory(rt)
 add_subdirectory(bench_results)
