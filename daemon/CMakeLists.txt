@@ -28,8 +28,9 @@ add_executable(qrecoverd qrecoverd_main.cpp)
 qrecover_target_defaults(qrecoverd)
 target_link_libraries(qrecoverd PRIVATE qrecover_shell)
 
-# The same daemon with the test hooks compiled in (QRECOVER_TEST_HOOKS in TestFaults.hpp): the
-# shell built a second time, so that no line of the hooks reaches qrecoverd.
+# The same daemon with the test hooks compiled in (QRECOVER_TEST_HOOKS in realtime/TestFaults.hpp):
+# the shell built a second time, so that no line of the hooks reaches qrecoverd. realtime/ is
+# built once: the hooks are in RealtimeLoop.hpp, a template that Daemon.cpp instantiates.
 if(QRECOVER_TEST_HOOKS)
   qrecover_shell_library(qrecover_shell_test_hooks)
   target_compile_definitions(qrecover_shell_test_hooks PUBLIC QRECOVER_TEST_HOOKS=1)
