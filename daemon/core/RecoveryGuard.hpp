@@ -30,8 +30,8 @@ struct RecoveryGuardLoad {
   std::string error;                           ///< why, naming the file and the values
 };
 
-/// Reads and validates the table of `config` (guardTablePath) against recoveryGuardParameters:
-/// only a regular file of at most kMaxGuardTableBytes is read.
+/// Reads and validates the table of `config` (guardTablePath) against
+/// control::recoveryGuardParameters: only a regular file of at most kMaxGuardTableBytes is read.
 RecoveryGuardLoad loadRecoveryGuard(const config::Config& config,
                                     const std::filesystem::path& config_file);
 

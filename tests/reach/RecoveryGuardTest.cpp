@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "config/ConfigLoader.hpp"
+#include "control/from_config/ControllerFromConfig.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 
 namespace qrecover::daemon {
@@ -149,7 +150,7 @@ TEST(RecoveryGuard, TheConfigDocNamesEveryKeyTheTableRecords) {
   const std::size_t section = doc.find("## The guard table and the keys it depends on");
   ASSERT_NE(section, std::string::npos);
   const std::string text = doc.substr(section, doc.find("\n## ", section + 1) - section);
-  for (const control::GuardParameter& parameter : recoveryGuardParameters(shipped())) {
+  for (const control::GuardParameter& parameter : control::recoveryGuardParameters(shipped())) {
     EXPECT_NE(text.find("`" + parameter.name + "`"), std::string::npos)
         << parameter.name << " is missing from docs/CONFIG.md's guard table section";
   }
