@@ -36,6 +36,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)  # qrecover-reach --png (tools/reach/Png.hpp)
+find_package(CLI11 2 REQUIRED)  # the tools' command lines (tools/cli)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 

@@ -1,4 +1,5 @@
 # tools/: bench tools, the plant emulator, benchmarks and their results file.
+add_subdirectory(cli)
 add_subdirectory(bench_results)
 add_subdirectory(qrecoverctl)
 add_subdirectory(plant)

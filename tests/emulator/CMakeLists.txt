@@ -6,7 +6,7 @@ qrecover_add_gtest(esc_link_test
   LABELS unit)
 
 qrecover_add_gtest(emulated_esc_test
-  SOURCES EmulatedEscTest.cpp
+  SOURCES EmulatedEscTest.cpp EmuOptionsTest.cpp
   LIBS qrecover_emulator qrecover_esc_link qrecover_can_memory
   LABELS unit)
 
@@ -16,12 +16,12 @@ set(shipped_config ${CMAKE_SOURCE_DIR}/config/qrecoverd.toml)
 add_test(NAME qrecover_emu_help
   COMMAND ${expect} 0 "usage: qrecover-emu --config FILE" $<TARGET_FILE:qrecover-emu> --help)
 add_test(NAME qrecover_emu_requires_config
-  COMMAND ${expect} 2 "--config FILE is required" $<TARGET_FILE:qrecover-emu>)
+  COMMAND ${expect} 2 "--config is required" $<TARGET_FILE:qrecover-emu>)
 add_test(NAME qrecover_emu_rejects_unknown_arguments
-  COMMAND ${expect} 2 "unknown argument --frobnicate"
+  COMMAND ${expect} 2 "not expected: --frobnicate"
           $<TARGET_FILE:qrecover-emu> --config ${shipped_config} --frobnicate)
 add_test(NAME qrecover_emu_rejects_a_bad_duration
-  COMMAND ${expect} 2 "--duration -1 is not a number"
+  COMMAND ${expect} 2 "--duration: -1 is not a number"
           $<TARGET_FILE:qrecover-emu> --config ${shipped_config} --duration -1)
 add_test(NAME qrecover_emu_rejects_a_missing_config
   COMMAND ${expect} 1 "no_such_file.toml: cannot open"

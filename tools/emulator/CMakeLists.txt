@@ -7,7 +7,7 @@ add_subdirectory(imu)
 add_library(qrecover_emulator STATIC EmulatedEsc.cpp EmuOptions.cpp EscBank.cpp FaultyCanTransport.cpp
   TraceWriter.cpp)
 qrecover_target_defaults(qrecover_emulator)
-target_link_libraries(qrecover_emulator PUBLIC qrecover_dronecan)
+target_link_libraries(qrecover_emulator PUBLIC qrecover_dronecan PRIVATE qrecover_cli)
 
 # The plant, the IMU model and the register model coupled (pure; in-process tests use it too).
 add_library(qrecover_vehicle_emulator STATIC VehicleEmulator.cpp FaultInjector.cpp)

@@ -1,7 +1,6 @@
 #include "tools/emulator/EmuOptions.hpp"
 
-#include <cmath>
-#include <cstdlib>
+#include "tools/cli/CommandLine.hpp"
 
 namespace qrecover::emu {
 
@@ -45,57 +44,23 @@ std::string emuUsage() {
 
 ParsedOptions parseEmuOptions(const std::vector<std::string>& args) {
   EmuOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    const bool has_value = i + 1 < args.size();
-    if (arg == "--help" || arg == "-h") {
-      options.help = true;
-    } else if (arg == "--log-status") {
-      options.log_status = true;
-    } else if (arg == "--resume-after-timeout") {
-      options.resume_after_timeout = true;
-    } else if (arg == "--no-imu") {
-      options.imu = false;
-    } else if (arg == "--open-loop") {
-      options.open_loop = true;
-    } else if (arg == "--config" || arg == "--interface" || arg == "--duration" ||
-               arg == "--trace" || arg == "--scenario" || arg == "--truth" || arg == "--hold") {
-      if (!has_value) {
-        return {std::nullopt, arg + " needs a value"};
-      }
-      const std::string& value = args[++i];
-      if (arg == "--config") {
-        options.config_path = value;
-      } else if (arg == "--interface") {
-        options.interface = value;
-      } else if (arg == "--trace") {
-        options.trace_path = value;
-      } else if (arg == "--scenario") {
-        options.scenario_path = value;
-      } else if (arg == "--truth") {
-        options.truth_path = value;
-      } else if (arg == "--hold") {
-        char* end = nullptr;
-        options.hold_s = std::strtod(value.c_str(), &end);
-        if (end == value.c_str() || *end != '\0' || !std::isfinite(options.hold_s) ||
-            options.hold_s < 0.0) {
-          return {std::nullopt, "--hold " + value + " is not a number of seconds >= 0"};
-        }
-      } else {
-        char* end = nullptr;
-        options.duration_s = std::strtod(value.c_str(), &end);
-        if (end == value.c_str() || *end != '\0' || !std::isfinite(options.duration_s) ||
-            options.duration_s < 0.0) {
-          return {std::nullopt, "--duration " + value + " is not a number of seconds >= 0"};
-        }
-      }
-    } else {
-      return {std::nullopt, "unknown argument " + arg};
-    }
+  CLI::App app{"qrecover-emu"};
+  app.add_option("--config", options.config_path)->required();
+  app.add_option("--interface", options.interface);
+  app.add_option("--duration", options.duration_s)->check(cli::atLeast(0.0));
+  app.add_flag("--log-status", options.log_status);
+  app.add_option("--trace", options.trace_path);
+  app.add_flag("--resume-after-timeout", options.resume_after_timeout);
+  app.add_option("--scenario", options.scenario_path);
+  app.add_option("--truth", options.truth_path);
+  app.add_flag("!--no-imu", options.imu);
+  app.add_flag("--open-loop", options.open_loop);
+  app.add_option("--hold", options.hold_s)->check(cli::atLeast(0.0));
+  const cli::Parsed parsed = cli::parse(app, args);
+  if (parsed.outcome == cli::Outcome::kBad) {
+    return {std::nullopt, parsed.error};
   }
-  if (!options.help && options.config_path.empty()) {
-    return {std::nullopt, "--config FILE is required"};
-  }
+  options.help = parsed.outcome == cli::Outcome::kHelp;
   return {options, ""};
 }
 

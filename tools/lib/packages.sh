@@ -7,7 +7,7 @@ QRECOVER_BUILD_PACKAGES=(
   libeigen3-dev libsystemd-dev libtomlplusplus-dev nlohmann-json3-dev libfuse3-dev
   cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev
   tmux python3-matplotlib
-  libbenchmark-dev libpng-dev
+  libbenchmark-dev libpng-dev libcli11-dev
 )
 # The fuzz targets (tools/fuzz): libFuzzer comes with clang's compiler-rt.
 QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
@@ -18,7 +18,8 @@ QRECOVER_BENCH_PACKAGES=(rt-tests stress-ng)
 # tools/package: dpkg-shlibdeps (dpkg-dev) and file, which CPack's Depends computation runs.
 QRECOVER_PACKAGING_PACKAGES=(dpkg-dev file)
 # The arm64 cross build (tools/package --arch arm64, tools/test): the cross compiler, the arm64
-# -dev packages through multiarch (Eigen, nlohmann-json and idlc stay the host's, above) and
+# -dev packages through multiarch (Eigen, nlohmann-json and CLI11, header-only packages of
+# architecture "all", and idlc stay the host's, above) and
 # qemu-user for its tests (libpng: the cross tree configures the whole project, qrecover-reach
 # too, though it builds only the packaged programs and the arm64 tests). Needs the arm64
 # architecture first: ensure_architecture arm64.
