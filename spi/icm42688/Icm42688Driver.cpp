@@ -268,101 +268,19 @@ void Icm42688Driver::checkOneRegister(std::int64_t now_ns) noexcept {
 std::size_t Icm42688Driver::stepRunning(std::int64_t now_ns,
                                         std::span<Icm42688Sample> out) noexcept {
   state_since_ns_ = now_ns;
-  std::size_t produced = 0;
   // The records left behind by the last burst are read on top of this one's share, so a loop
   // that fell behind catches up within a cycle or two instead of letting the FIFO overflow.
   const std::size_t burst_packets = std::min(max_packets_ + backlog_packets_, kMaxSamplesPerPoll);
   backlog_packets_ = 0;
   const std::size_t burst_bytes = kBurstHeaderBytes + burst_packets * icm::kPacket3Bytes;
-  const std::span<const std::uint8_t> tx(tx_.data(), burst_bytes);
-  const std::span<std::uint8_t> rx(rx_.data(), burst_bytes);
-  if (!bus_.transfer(tx, rx)) {
+  std::size_t produced = 0;
+  if (bus_.transfer(std::span<const std::uint8_t>(tx_.data(), burst_bytes),
+                    std::span<std::uint8_t>(rx_.data(), burst_bytes))) {
+    ++counters_.reads;
+    produced = takeBurst(now_ns, burst_packets, out);
+  } else {
     ++counters_.transfer_errors;
     fail();
-  } else {
-    ++counters_.reads;
-    const std::uint8_t int_status = rx[1];
-    // INTF_CONFIG0 as configured: count in bytes, big-endian.
-    const std::size_t count = (static_cast<std::size_t>(rx[2]) << 8U) | rx[3];
-    if ((int_status & icm::bit::kFifoFull) != 0 || count > icm::kFifoSizeBytes) {
-      // PX4: an overflowed FIFO is flushed; its whole content is lost.
-      ++counters_.fifo_overflows;
-      counters_.overflow_samples_discarded +=
-          std::min(count, icm::kFifoSizeBytes) / icm::kPacket3Bytes;
-      flushFifo();
-      fail();
-    } else if (count == 0) {
-      ++counters_.empty_reads;
-      fail();
-    } else if (count % icm::kPacket3Bytes != 0) {
-      ++counters_.bad_counts;
-      flushFifo();
-      fail();
-    } else {
-      const std::size_t in_fifo = count / icm::kPacket3Bytes;
-      if (in_fifo > burst_packets) {
-        ++counters_.burst_limit_hits;
-        backlog_packets_ = in_fifo - burst_packets;
-      }
-      const std::size_t records = std::min(in_fifo, burst_packets);
-      bool ok = true;
-      for (std::size_t i = 0; i < records && state_ == Icm42688State::kRunning; ++i) {
-        const std::span<const std::uint8_t, icm::kPacket3Bytes> bytes(
-            rx_.data() + kBurstHeaderBytes + i * icm::kPacket3Bytes, icm::kPacket3Bytes);
-        const icm::FifoPacket3 p = icm::decodeFifoPacket3(bytes);
-        if (!icm::isValidPacket3Header(p.header)) {
-          ++counters_.bad_headers;
-          flushFifo();
-          ok = false;
-          break;
-        }
-        if (icm::hasInvalidSample(p)) {
-          ++counters_.invalid_samples;
-          continue;
-        }
-        // Gaps inside the chip: the 16-bit stamp steps by one ODR period (wrap-safe).
-        if (fifo_stamp_valid_) {
-          const auto step_us = static_cast<std::uint16_t>(p.timestamp_us - last_fifo_timestamp_us_);
-          if (static_cast<std::int64_t>(step_us) * 1000 * 2 > period_ns_ * 3) {
-            ++counters_.timestamp_gaps;
-          }
-        }
-        last_fifo_timestamp_us_ = p.timestamp_us;
-        fifo_stamp_valid_ = true;
-        // A stuck sensor: noise always moves the LSBs of a live one.
-        const std::array<std::int16_t, 6> raw{p.accel[0], p.accel[1], p.accel[2],
-                                              p.gyro[0],  p.gyro[1],  p.gyro[2]};
-        identical_run_ = (have_last_sample_ && raw == last_raw_) ? identical_run_ + 1 : 1;
-        last_raw_ = raw;
-        if (identical_run_ >= config_.frozen_sample_limit) {
-          ++counters_.frozen;
-          startReset(now_ns, Icm42688ResetReason::kFrozen);
-          break;
-        }
-        // The newest record in the FIFO is stamped now; older ones an ODR period apart.
-        std::int64_t t = now_ns - static_cast<std::int64_t>(in_fifo - 1 - i) * period_ns_;
-        if (have_last_sample_ && t <= last_sample_ns_) {
-          t = last_sample_ns_ + 1;
-        }
-        have_last_sample_ = true;
-        last_sample_ns_ = t;
-        if (produced == out.size()) {
-          ++counters_.samples_no_room;
-          continue;
-        }
-        Icm42688Sample& s = out[produced++];
-        s = icm42688SampleFromRaw(t, p.accel, p.gyro);
-        s.temperature_c = static_cast<float>(
-            static_cast<double>(p.temperature) / icm::kFifoTempLsbPerDegC + icm::kTempOffsetDegC);
-        counters_.accel_clipped_samples += s.accel_clipped ? 1U : 0U;
-        counters_.gyro_clipped_samples += s.gyro_clipped ? 1U : 0U;
-      }
-      if (ok) {
-        succeed();
-      } else {
-        fail();
-      }
-    }
   }
   counters_.samples += produced;
   if (state_ == Icm42688State::kRunning &&
@@ -370,6 +288,123 @@ std::size_t Icm42688Driver::stepRunning(std::int64_t now_ns,
     checkOneRegister(now_ns);
   }
   return produced;
+}
+
+std::size_t Icm42688Driver::takeBurst(std::int64_t now_ns, std::size_t burst_packets,
+                                      std::span<Icm42688Sample> out) noexcept {
+  const std::uint8_t int_status = rx_[1];
+  // INTF_CONFIG0 as configured: count in bytes, big-endian.
+  const std::size_t count = (static_cast<std::size_t>(rx_[2]) << 8U) | rx_[3];
+  if (!fifoCountUsable(int_status, count)) {
+    fail();
+    return 0;
+  }
+  const std::size_t in_fifo = count / icm::kPacket3Bytes;
+  if (in_fifo > burst_packets) {
+    ++counters_.burst_limit_hits;
+    backlog_packets_ = in_fifo - burst_packets;
+  }
+  std::size_t produced = 0;
+  if (takeRecords(now_ns, in_fifo, std::min(in_fifo, burst_packets), out, produced)) {
+    succeed();
+  } else {
+    fail();
+  }
+  return produced;
+}
+
+bool Icm42688Driver::fifoCountUsable(std::uint8_t int_status, std::size_t count) noexcept {
+  if ((int_status & icm::bit::kFifoFull) != 0 || count > icm::kFifoSizeBytes) {
+    // PX4: an overflowed FIFO is flushed; its whole content is lost.
+    ++counters_.fifo_overflows;
+    counters_.overflow_samples_discarded +=
+        std::min(count, icm::kFifoSizeBytes) / icm::kPacket3Bytes;
+    flushFifo();
+    return false;
+  }
+  if (count == 0) {
+    ++counters_.empty_reads;
+    return false;
+  }
+  if (count % icm::kPacket3Bytes != 0) {
+    ++counters_.bad_counts;
+    flushFifo();
+    return false;
+  }
+  return true;
+}
+
+bool Icm42688Driver::takeRecords(std::int64_t now_ns, std::size_t in_fifo, std::size_t records,
+                                 std::span<Icm42688Sample> out, std::size_t& produced) noexcept {
+  for (std::size_t i = 0; i < records && state_ == Icm42688State::kRunning; ++i) {
+    const std::span<const std::uint8_t, icm::kPacket3Bytes> bytes(
+        rx_.data() + kBurstHeaderBytes + i * icm::kPacket3Bytes, icm::kPacket3Bytes);
+    const icm::FifoPacket3 p = icm::decodeFifoPacket3(bytes);
+    if (!icm::isValidPacket3Header(p.header)) {
+      ++counters_.bad_headers;
+      flushFifo();
+      return false;
+    }
+    if (icm::hasInvalidSample(p)) {
+      ++counters_.invalid_samples;
+      continue;
+    }
+    noteTimestampGap(p.timestamp_us);
+    if (frozen(p)) {
+      ++counters_.frozen;
+      startReset(now_ns, Icm42688ResetReason::kFrozen);
+      return true;
+    }
+    emitSample(stampSample(now_ns, in_fifo - 1 - i), p, out, produced);
+  }
+  return true;
+}
+
+// Gaps inside the chip: the 16-bit stamp steps by one ODR period (wrap-safe).
+void Icm42688Driver::noteTimestampGap(std::uint16_t timestamp_us) noexcept {
+  if (fifo_stamp_valid_) {
+    const auto step_us = static_cast<std::uint16_t>(timestamp_us - last_fifo_timestamp_us_);
+    if (static_cast<std::int64_t>(step_us) * 1000 * 2 > period_ns_ * 3) {
+      ++counters_.timestamp_gaps;
+    }
+  }
+  last_fifo_timestamp_us_ = timestamp_us;
+  fifo_stamp_valid_ = true;
+}
+
+// A stuck sensor: noise always moves the LSBs of a live one.
+bool Icm42688Driver::frozen(const icm::FifoPacket3& p) noexcept {
+  const std::array<std::int16_t, 6> raw{p.accel[0], p.accel[1], p.accel[2],
+                                        p.gyro[0],  p.gyro[1],  p.gyro[2]};
+  identical_run_ = (have_last_sample_ && raw == last_raw_) ? identical_run_ + 1 : 1;
+  last_raw_ = raw;
+  return identical_run_ >= config_.frozen_sample_limit;
+}
+
+// The newest record in the FIFO is stamped now; older ones an ODR period apart, and never at or
+// before the last sample.
+std::int64_t Icm42688Driver::stampSample(std::int64_t now_ns, std::size_t newer_records) noexcept {
+  std::int64_t t = now_ns - static_cast<std::int64_t>(newer_records) * period_ns_;
+  if (have_last_sample_ && t <= last_sample_ns_) {
+    t = last_sample_ns_ + 1;
+  }
+  have_last_sample_ = true;
+  last_sample_ns_ = t;
+  return t;
+}
+
+void Icm42688Driver::emitSample(std::int64_t t_ns, const icm::FifoPacket3& p,
+                                std::span<Icm42688Sample> out, std::size_t& produced) noexcept {
+  if (produced == out.size()) {
+    ++counters_.samples_no_room;
+    return;
+  }
+  Icm42688Sample& s = out[produced++];
+  s = icm42688SampleFromRaw(t_ns, p.accel, p.gyro);
+  s.temperature_c = static_cast<float>(
+      static_cast<double>(p.temperature) / icm::kFifoTempLsbPerDegC + icm::kTempOffsetDegC);
+  counters_.accel_clipped_samples += s.accel_clipped ? 1U : 0U;
+  counters_.gyro_clipped_samples += s.gyro_clipped ? 1U : 0U;
 }
 
 const char* toString(Icm42688State state) noexcept {

@@ -61,6 +61,7 @@
 #include <span>
 
 #include "spi/SpiBus.hpp"
+#include "spi/icm42688/FifoPacket.hpp"
 #include "spi/icm42688/Registers.hpp"
 
 namespace qrecover::spi {
@@ -183,6 +184,17 @@ class Icm42688Driver {
   void stepWaitReset(std::int64_t now_ns) noexcept;
   void stepConfigure(std::int64_t now_ns) noexcept;
   std::size_t stepRunning(std::int64_t now_ns, std::span<Icm42688Sample> out) noexcept;
+  // stepRunning's parts: the burst read, its FIFO count, its records, one record's sample.
+  std::size_t takeBurst(std::int64_t now_ns, std::size_t burst_packets,
+                        std::span<Icm42688Sample> out) noexcept;
+  bool fifoCountUsable(std::uint8_t int_status, std::size_t count) noexcept;
+  bool takeRecords(std::int64_t now_ns, std::size_t in_fifo, std::size_t records,
+                   std::span<Icm42688Sample> out, std::size_t& produced) noexcept;
+  void noteTimestampGap(std::uint16_t timestamp_us) noexcept;
+  bool frozen(const icm42688::FifoPacket3& p) noexcept;
+  std::int64_t stampSample(std::int64_t now_ns, std::size_t newer_records) noexcept;
+  void emitSample(std::int64_t t_ns, const icm42688::FifoPacket3& p, std::span<Icm42688Sample> out,
+                  std::size_t& produced) noexcept;
   void checkOneRegister(std::int64_t now_ns) noexcept;
 
   SpiBus& bus_;
