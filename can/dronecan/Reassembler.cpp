@@ -35,111 +35,132 @@ bool Reassembler::reserveSession(std::uint8_t source_node_id) noexcept {
 
 RxResult Reassembler::accept(const can::CanFrame& frame) noexcept {
   ++stats_.frames;
-  const std::int64_t now_ns = frame.timestamp_ns;
-  expire(now_ns);
+  expire(frame.timestamp_ns);
+  Piece piece{};
+  const RxOutcome screened = takeApart(frame, piece);
+  if (screened != RxOutcome::kAccepted) {
+    return record(screened);
+  }
+  Session* session = findSession(piece.id.data_type_id, piece.id.source_node_id);
+  return piece.tail.start_of_transfer ? acceptStart(piece, session)
+                                      : acceptContinuation(piece, session);
+}
 
+RxOutcome Reassembler::takeApart(const can::CanFrame& frame, Piece& piece) const noexcept {
   if (frame.dlc == 0 || frame.dlc > can::CanFrame::kMaxDataLength ||
       frame.id > can::CanFrame::kExtendedIdMask) {
-    return record(RxOutcome::kMalformed);
+    return RxOutcome::kMalformed;
   }
   switch (frameKind(frame.id)) {
     case FrameKind::kService:
-      return record(RxOutcome::kServiceFrame);
+      return RxOutcome::kServiceFrame;
     case FrameKind::kAnonymousMessage:
-      return record(RxOutcome::kAnonymousFrame);
+      return RxOutcome::kAnonymousFrame;
     case FrameKind::kMessage:
       break;
   }
   const std::optional<MessageFrameId> id = parseMessageFrameId(frame.id);
   const DataTypeDescriptor* type = id ? findType(id->data_type_id) : nullptr;
   if (type == nullptr) {
-    return record(RxOutcome::kUnknownType);
+    return RxOutcome::kUnknownType;
   }
-
   const std::size_t data_length = frame.dlc - 1U;
-  const TailByte tail = decodeTailByte(frame.data[data_length]);
-  const std::span<const std::uint8_t> data(frame.data.data(), data_length);
-  Session* session = findSession(id->data_type_id, id->source_node_id);
+  piece = Piece{.id = *id,
+                .type = type,
+                .tail = decodeTailByte(frame.data[data_length]),
+                .data = std::span<const std::uint8_t>(frame.data.data(), data_length),
+                .now_ns = frame.timestamp_ns};
+  return RxOutcome::kAccepted;
+}
 
-  if (tail.start_of_transfer) {
-    if (tail.toggle) {
-      return record(RxOutcome::kToggleError);  // a first frame always has toggle 0
-    }
-    if (!tail.end_of_transfer && data_length < 2) {
-      return record(RxOutcome::kMalformed);  // no room for the transfer CRC
-    }
-    if (session != nullptr) {
-      // The source has moved on to a new transfer: the one under way will never complete.
-      session->active = false;
-      ++stats_.restarts;
-    }
-    if (tail.end_of_transfer) {
-      if (data_length > type->max_payload_bytes) {
-        return record(RxOutcome::kPayloadTooLong);
-      }
-      std::copy(data.begin(), data.end(), single_frame_payload_.begin());
-      return complete(Transfer{.data_type_id = id->data_type_id,
-                               .source_node_id = id->source_node_id,
-                               .transfer_id = tail.transfer_id,
-                               .priority = id->priority,
-                               .timestamp_ns = now_ns,
-                               .payload = {single_frame_payload_.data(), data_length}});
-    }
-    const std::span<const std::uint8_t> first_payload = data.subspan(2);
-    if (first_payload.size() > type->max_payload_bytes) {
-      return record(RxOutcome::kPayloadTooLong);
-    }
-    session = freeSession(id->source_node_id);
-    if (session == nullptr) {
-      return record(RxOutcome::kNoFreeSession);
-    }
-    *session = Session{
-        .active = true,
-        .data_type_id = id->data_type_id,
-        .source_node_id = id->source_node_id,
-        .transfer_id = tail.transfer_id,
-        .priority = id->priority,
-        .next_toggle = true,
-        .expected_crc = static_cast<std::uint16_t>(data[0] | (data[1] << 8)),  // little-endian
-        .started_ns = now_ns,
-        .length = first_payload.size(),
-    };
-    std::copy(first_payload.begin(), first_payload.end(), session->payload.begin());
-    ++stats_.sessions_started;
-    return record(RxOutcome::kAccepted);
+RxResult Reassembler::acceptStart(const Piece& piece, Session* under_way) noexcept {
+  if (piece.tail.toggle) {
+    return record(RxOutcome::kToggleError);  // a first frame always has toggle 0
   }
+  if (!piece.tail.end_of_transfer && piece.data.size() < 2) {
+    return record(RxOutcome::kMalformed);  // no room for the transfer CRC
+  }
+  if (under_way != nullptr) {
+    // The source has moved on to a new transfer: the one under way will never complete.
+    under_way->active = false;
+    ++stats_.restarts;
+  }
+  return piece.tail.end_of_transfer ? completeSingleFrame(piece) : startSession(piece);
+}
 
+RxResult Reassembler::completeSingleFrame(const Piece& piece) noexcept {
+  if (piece.data.size() > piece.type->max_payload_bytes) {
+    return record(RxOutcome::kPayloadTooLong);
+  }
+  std::copy(piece.data.begin(), piece.data.end(), single_frame_payload_.begin());
+  return complete(Transfer{.data_type_id = piece.id.data_type_id,
+                           .source_node_id = piece.id.source_node_id,
+                           .transfer_id = piece.tail.transfer_id,
+                           .priority = piece.id.priority,
+                           .timestamp_ns = piece.now_ns,
+                           .payload = {single_frame_payload_.data(), piece.data.size()}});
+}
+
+RxResult Reassembler::startSession(const Piece& piece) noexcept {
+  const std::span<const std::uint8_t> first_payload = piece.data.subspan(2);
+  if (first_payload.size() > piece.type->max_payload_bytes) {
+    return record(RxOutcome::kPayloadTooLong);
+  }
+  Session* session = freeSession(piece.id.source_node_id);
+  if (session == nullptr) {
+    return record(RxOutcome::kNoFreeSession);
+  }
+  *session = Session{
+      .active = true,
+      .data_type_id = piece.id.data_type_id,
+      .source_node_id = piece.id.source_node_id,
+      .transfer_id = piece.tail.transfer_id,
+      .priority = piece.id.priority,
+      .next_toggle = true,
+      .expected_crc = static_cast<std::uint16_t>(piece.data[0] | (piece.data[1] << 8)),  // LE
+      .started_ns = piece.now_ns,
+      .length = first_payload.size(),
+  };
+  std::copy(first_payload.begin(), first_payload.end(), session->payload.begin());
+  ++stats_.sessions_started;
+  return record(RxOutcome::kAccepted);
+}
+
+RxResult Reassembler::acceptContinuation(const Piece& piece, Session* session) noexcept {
   if (session == nullptr) {
     return record(RxOutcome::kMissingStart);
   }
-  if (tail.transfer_id != session->transfer_id) {
+  if (piece.tail.transfer_id != session->transfer_id) {
     return record(RxOutcome::kTransferIdMismatch);
   }
-  if (tail.toggle != session->next_toggle) {
+  if (piece.tail.toggle != session->next_toggle) {
     return record(RxOutcome::kToggleError);
   }
-  if (session->length + data_length > type->max_payload_bytes) {
+  if (session->length + piece.data.size() > piece.type->max_payload_bytes) {
     session->active = false;
     return record(RxOutcome::kPayloadTooLong);
   }
-  std::copy(data.begin(), data.end(), session->payload.begin() + session->length);
-  session->length += data_length;
+  std::copy(piece.data.begin(), piece.data.end(), session->payload.begin() + session->length);
+  session->length += piece.data.size();
   session->next_toggle = !session->next_toggle;
-  if (!tail.end_of_transfer) {
+  if (!piece.tail.end_of_transfer) {
     return record(RxOutcome::kAccepted);
   }
+  return finishSession(*session, *piece.type);
+}
 
+RxResult Reassembler::finishSession(Session& session, const DataTypeDescriptor& type) noexcept {
   // The payload stays in the session's buffer, which no one reuses before the next accept().
-  session->active = false;
-  const std::span<const std::uint8_t> payload(session->payload.data(), session->length);
-  if (transferCrc(type->signature, payload) != session->expected_crc) {
+  session.active = false;
+  const std::span<const std::uint8_t> payload(session.payload.data(), session.length);
+  if (transferCrc(type.signature, payload) != session.expected_crc) {
     return record(RxOutcome::kCrcMismatch);
   }
-  return complete(Transfer{.data_type_id = session->data_type_id,
-                           .source_node_id = session->source_node_id,
-                           .transfer_id = session->transfer_id,
-                           .priority = session->priority,
-                           .timestamp_ns = session->started_ns,
+  return complete(Transfer{.data_type_id = session.data_type_id,
+                           .source_node_id = session.source_node_id,
+                           .transfer_id = session.transfer_id,
+                           .priority = session.priority,
+                           .timestamp_ns = session.started_ns,
                            .payload = payload});
 }
 

@@ -7,6 +7,7 @@
 
 #include "can/CanFrame.hpp"
 #include "can/dronecan/DataType.hpp"
+#include "can/dronecan/FrameId.hpp"
 #include "can/dronecan/TailByte.hpp"
 
 namespace qrecover::dronecan {
@@ -126,6 +127,23 @@ class Reassembler {
     std::array<std::uint8_t, kMaxPayloadBytes> payload{};
   };
 
+  // One message frame of a registered type, taken apart.
+  struct Piece {
+    MessageFrameId id;
+    const DataTypeDescriptor* type = nullptr;
+    TailByte tail;
+    std::span<const std::uint8_t> data;  ///< the frame's data without the tail byte
+    std::int64_t now_ns = 0;             ///< the frame's receive time
+  };
+
+  /// kAccepted with `piece` set, or why the frame is no part of a transfer here.
+  RxOutcome takeApart(const can::CanFrame& frame, Piece& piece) const noexcept;
+  /// A first frame; `under_way` is the source's transfer of that type still open, if any.
+  RxResult acceptStart(const Piece& piece, Session* under_way) noexcept;
+  RxResult completeSingleFrame(const Piece& piece) noexcept;
+  RxResult startSession(const Piece& piece) noexcept;
+  RxResult acceptContinuation(const Piece& piece, Session* session) noexcept;
+  RxResult finishSession(Session& session, const DataTypeDescriptor& type) noexcept;
   RxResult record(RxOutcome outcome) noexcept;
   RxResult complete(const Transfer& transfer) noexcept;
   [[nodiscard]] const DataTypeDescriptor* findType(std::uint16_t data_type_id) const noexcept;
