@@ -3,6 +3,9 @@
 // 3 unreachable).
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/command/ServerFixture.hpp"
 
@@ -199,6 +202,23 @@ TEST_F(Qrecoverctl, ExplainsUsageErrorsWithExit2) {
     }
     EXPECT_EQ(r.exit_code, 2) << joined << "\n" << r.err;
     EXPECT_TRUE(contains(r.err, "usage: qrecoverctl")) << joined << "\n" << r.err;
+  }
+}
+
+TEST_F(Qrecoverctl, NamesTheOptionOfABadValue) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"setpoint", "--thrust", "1.5", "--duration", "1"},
+       "--thrust: 1.5 is not a number in [0, 1]"},
+      {{"setpoint", "--thrust", "0.5", "--duration", "0"},
+       "--duration: 0 is not a number in (0, 3600]"},
+      {{"setpoint", "--thrust", "0.5", "--duration", "1", "--pitch=-91"}, "--pitch: -91"},
+      {{"status", "--socket"}, "--socket"},
+      {{"status", "--frobnicate", "1"}, "--frobnicate"},
+  };
+  for (const auto& [args, message] : cases) {
+    const ProcessResult r = runCtl(args);
+    EXPECT_EQ(r.exit_code, 2) << message;
+    EXPECT_TRUE(contains(r.err, message)) << message << "\n" << r.err;
   }
 }
 

@@ -12,7 +12,7 @@ add_test(NAME qrecover_esc_help
 add_test(NAME qrecover_esc_needs_a_command
   COMMAND ${expect} 2 "no command: raw, motor or status" $<TARGET_FILE:qrecover-esc>)
 add_test(NAME qrecover_esc_rejects_a_duration_over_60s
-  COMMAND ${expect} 2 "--duration 61 is not a number of seconds in \\(0, 60\\]"
+  COMMAND ${expect} 2 "--duration: 61 is not a number in \\(0, 60\\]"
           $<TARGET_FILE:qrecover-esc> --duration 61 raw 0 0 0 0)
 add_test(NAME qrecover_esc_rejects_a_command_outside_int14
   COMMAND ${expect} 2 "raw command 9000 is not an integer in -8192..8191"

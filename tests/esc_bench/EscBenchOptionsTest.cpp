@@ -62,6 +62,15 @@ TEST(EscBenchOptions, RejectsUnknownCommandsAndOptions) {
   EXPECT_TRUE(parse({"--help"}).options->help);
 }
 
+TEST(EscBenchOptions, ABadValueIsRefusedNamingTheOption) {
+  EXPECT_NE(parse({"status", "--node-id", "128"}).error.find("--node-id: 128 is not a number"),
+            std::string::npos);
+  EXPECT_NE(parse({"status", "--duration", "soon"}).error.find("--duration: soon"),
+            std::string::npos);
+  EXPECT_NE(parse({"status", "--duration"}).error.find("--duration"), std::string::npos);
+  EXPECT_NE(parse({"status", "--frobnicate", "1"}).error.find("--frobnicate"), std::string::npos);
+}
+
 TEST(EscReportText, SaysWhatAnEscReported) {
   can::EscLinkConfig config;
   can::EscReport report;

@@ -3,7 +3,7 @@
 # line are a library, tested on the in-process bus.
 add_library(qrecover_esc_bench STATIC BenchSession.cpp EscBenchOptions.cpp EscReportText.cpp)
 qrecover_target_defaults(qrecover_esc_bench)
-target_link_libraries(qrecover_esc_bench PUBLIC qrecover_esc_link)
+target_link_libraries(qrecover_esc_bench PUBLIC qrecover_esc_link PRIVATE qrecover_cli)
 
 add_executable(qrecover-esc qrecover_esc_main.cpp)
 qrecover_target_defaults(qrecover-esc)

@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "can/dronecan/RawCommand.hpp"
+#include "tools/cli/CommandLine.hpp"
 
 namespace qrecover::escbench {
 namespace {
@@ -64,43 +65,21 @@ std::string escBenchUsage() {
 
 ParsedBenchOptions parseEscBenchOptions(const std::vector<std::string>& args) {
   EscBenchOptions options;
-  std::vector<std::string> positional;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "--help" || arg == "-h") {
-      options.help = true;
-      continue;
-    }
-    // "-1000" is a command value, not an option: options start with two dashes.
-    if (arg.rfind("--", 0) != 0) {
-      positional.push_back(arg);
-      continue;
-    }
-    if (i + 1 >= args.size()) {
-      return fail(arg + " needs a value");
-    }
-    const std::string& value = args[++i];
-    if (arg == "--config") {
-      options.config_path = value;
-    } else if (arg == "--interface") {
-      options.interface = value;
-    } else if (arg == "--duration") {
-      const std::optional<double> seconds = number(value);
-      if (!seconds || *seconds <= 0.0 || *seconds > kMaxDurationS) {
-        return fail("--duration " + value + " is not a number of seconds in (0, 60]");
-      }
-      options.duration_s = *seconds;
-    } else if (arg == "--node-id") {
-      const std::optional<long> id = integer(value);
-      if (!id || *id < 1 || *id > 127) {
-        return fail("--node-id " + value + " is not a node id in 1..127");
-      }
-      options.node_id = static_cast<std::uint8_t>(*id);
-    } else {
-      return fail("unknown option " + arg);
-    }
+  std::vector<std::string> positional;  // "-1000" is a command value: CLI11 keeps it one
+  int node_id = options.node_id;
+  CLI::App app{"qrecover-esc"};
+  app.add_option("--config", options.config_path);
+  app.add_option("--interface", options.interface);
+  app.add_option("--duration", options.duration_s)->check(cli::aboveUpTo(0.0, kMaxDurationS));
+  app.add_option("--node-id", node_id)->check(cli::within(1, 127));
+  app.add_option("COMMAND", positional);
+  const cli::Parsed parsed = cli::parse(app, args);
+  if (parsed.outcome == cli::Outcome::kBad) {
+    return fail(parsed.error);
   }
-  if (options.help) {
+  options.node_id = static_cast<std::uint8_t>(node_id);
+  if (parsed.outcome == cli::Outcome::kHelp) {
+    options.help = true;
     return {options, ""};
   }
   if (positional.empty()) {

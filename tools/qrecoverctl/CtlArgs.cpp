@@ -1,9 +1,8 @@
 #include "tools/qrecoverctl/CtlArgs.hpp"
 
-#include <charconv>
-#include <cmath>
-#include <optional>
-#include <string_view>
+#include <algorithm>
+
+#include "tools/cli/CommandLine.hpp"
 
 namespace qrecover::ctl {
 namespace {
@@ -45,34 +44,18 @@ constexpr const char* kExitStatus =
 // sun_path holds 108 bytes with the terminating NUL.
 constexpr std::size_t kMaxSocketPath = 107;
 
-std::optional<double> number(std::string_view text) {
-  double value = 0.0;
-  const char* const end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc{} || ptr != end || !std::isfinite(value)) {
-    return std::nullopt;
-  }
-  return value;
+CLI::Validator socketPath() {
+  return CLI::Validator(
+      [](const std::string& path) -> std::string {
+        if (!path.empty() && path.size() <= kMaxSocketPath) {
+          return {};
+        }
+        return "needs a path of 1.." + std::to_string(kMaxSocketPath) + " characters";
+      },
+      "PATH");
 }
 
-struct NumberOption {
-  std::string_view name;
-  double CtlArgs::*field;
-  double min;
-  double max;
-  bool min_exclusive;
-};
-
-constexpr NumberOption kNumberOptions[] = {
-    {"--roll", &CtlArgs::roll_deg, -180.0, 180.0, false},
-    {"--pitch", &CtlArgs::pitch_deg, -90.0, 90.0, false},
-    {"--yaw", &CtlArgs::yaw_deg, -180.0, 180.0, false},
-    {"--thrust", &CtlArgs::thrust, 0.0, 1.0, false},
-    {"--rate", &CtlArgs::rate_hz, 1.0, 1000.0, false},
-    {"--duration", &CtlArgs::duration_s, 0.0, 3600.0, true},
-};
-
-std::optional<Action> commandAction(std::string_view word) {
+Action commandAction(const std::string& word) {
   if (word == "status") {
     return Action::kStatus;
   }
@@ -82,19 +65,55 @@ std::optional<Action> commandAction(std::string_view word) {
   if (word == "disarm") {
     return Action::kDisarm;
   }
-  if (word == "kill") {
-    return Action::kKill;
-  }
-  if (word == "setpoint") {
-    return Action::kSetpointStream;
-  }
-  return std::nullopt;
+  return word == "kill" ? Action::kKill : Action::kSetpointStream;
 }
 
-std::string range(const NumberOption& option) {
-  std::string text = option.min_exclusive ? "(" : "[";
-  return text + std::to_string(static_cast<int>(option.min)) + ", " +
-         std::to_string(static_cast<int>(option.max)) + "]";
+// The setpoint stream's options, checked against their ranges.
+struct StreamOptions {
+  CLI::Option* thrust;
+  CLI::Option* duration;
+  std::vector<const CLI::Option*> all;
+
+  [[nodiscard]] bool anyGiven() const {
+    return std::any_of(all.begin(), all.end(), [](const CLI::Option* o) { return o->count() > 0; });
+  }
+};
+
+StreamOptions addStreamOptions(CLI::App& app, CtlArgs& args) {
+  using cli::within;
+  StreamOptions stream{};
+  stream.all = {app.add_option("--roll", args.roll_deg)->check(within(-180.0, 180.0)),
+                app.add_option("--pitch", args.pitch_deg)->check(within(-90.0, 90.0)),
+                app.add_option("--yaw", args.yaw_deg)->check(within(-180.0, 180.0)),
+                app.add_option("--rate", args.rate_hz)->check(within(1.0, 1000.0))};
+  stream.thrust = app.add_option("--thrust", args.thrust)->check(within(0.0, 1.0));
+  stream.duration = app.add_option("--duration", args.duration_s)->check(cli::aboveUpTo(0, 3600));
+  stream.all.push_back(stream.thrust);
+  stream.all.push_back(stream.duration);
+  return stream;
+}
+
+// The rules between the command and the stream's options, once each word parsed.
+std::string combinationError(CtlArgs& args, const std::string& command, bool stdin_input,
+                             const StreamOptions& stream) {
+  if (command.empty()) {
+    return "no command given";
+  }
+  args.action = commandAction(command);
+  const bool is_setpoint = args.action == Action::kSetpointStream;
+  if (!is_setpoint && (stdin_input || stream.anyGiven())) {
+    return "setpoint options are only for the setpoint command";
+  }
+  if (is_setpoint && stdin_input) {
+    args.action = Action::kSetpointStdin;
+    return stream.anyGiven()
+               ? "setpoint --stdin takes no --roll/--pitch/--yaw/--thrust/--rate/--duration"
+               : "";
+  }
+  if (is_setpoint && (stream.thrust->count() == 0 || stream.duration->count() == 0)) {
+    return "setpoint needs --thrust and --duration (or --stdin)";
+  }
+  return {};
 }
 
 }  // namespace
@@ -113,92 +132,22 @@ ParsedArgs parseArgs(const std::vector<std::string>& words, const std::string& d
   ParsedArgs parsed;
   CtlArgs& args = parsed.args;
   args.socket_path = default_socket;
-  std::optional<Action> action;
+  std::string command;
   bool stdin_input = false;
-  bool thrust_given = false;
-  bool duration_given = false;
-  bool stream_option_given = false;
-  const auto fail = [&parsed](std::string error) {
-    parsed.error = std::move(error);
+  CLI::App app{"qrecoverctl"};
+  app.add_option("--socket", args.socket_path)->check(socketPath());
+  app.add_option("COMMAND", command)
+      ->check(CLI::IsMember({"status", "arm", "disarm", "kill", "setpoint"}));
+  app.add_flag("--stdin", stdin_input);
+  const StreamOptions stream = addStreamOptions(app, args);
+  const cli::Parsed result = cli::parse(app, words);
+  if (result.outcome == cli::Outcome::kHelp) {
+    args.action = Action::kHelp;
     return parsed;
-  };
-
-  for (std::size_t i = 0; i < words.size(); ++i) {
-    std::string_view word = words[i];
-    if (word == "--help" || word == "-h") {
-      args.action = Action::kHelp;
-      parsed.error.clear();
-      return parsed;
-    }
-    if (!word.starts_with("-")) {
-      if (action) {
-        return fail("one command only: '" + words[i] + "' after another");
-      }
-      action = commandAction(word);
-      if (!action) {
-        return fail("unknown command '" + words[i] + "'");
-      }
-      continue;
-    }
-    if (word == "--stdin") {
-      stdin_input = true;
-      continue;
-    }
-    // --name VALUE or --name=VALUE.
-    std::string_view name = word;
-    std::string value;
-    if (const std::size_t eq = word.find('='); eq != std::string_view::npos) {
-      name = word.substr(0, eq);
-      value = std::string(word.substr(eq + 1));
-    } else if (i + 1 < words.size()) {
-      value = words[++i];
-    } else {
-      return fail(std::string(name) + " needs a value");
-    }
-    if (name == "--socket") {
-      if (value.empty() || value.size() > kMaxSocketPath) {
-        return fail("--socket needs a path of 1.." + std::to_string(kMaxSocketPath) +
-                    " characters");
-      }
-      args.socket_path = value;
-      continue;
-    }
-    const NumberOption* option = nullptr;
-    for (const NumberOption& candidate : kNumberOptions) {
-      if (name == candidate.name) {
-        option = &candidate;
-      }
-    }
-    if (option == nullptr) {
-      return fail("unknown option '" + std::string(name) + "'");
-    }
-    const std::optional<double> v = number(value);
-    if (!v || *v < option->min || *v > option->max ||
-        (option->min_exclusive && *v == option->min)) {
-      return fail(std::string(name) + " '" + value + "': expected a number in " + range(*option));
-    }
-    args.*(option->field) = *v;
-    stream_option_given = true;
-    thrust_given = thrust_given || name == "--thrust";
-    duration_given = duration_given || name == "--duration";
   }
-
-  if (!action) {
-    return fail("no command given");
-  }
-  args.action = *action;
-  const bool is_setpoint = *action == Action::kSetpointStream;
-  if (!is_setpoint && (stdin_input || stream_option_given)) {
-    return fail("setpoint options are only for the setpoint command");
-  }
-  if (is_setpoint && stdin_input) {
-    if (stream_option_given) {
-      return fail("setpoint --stdin takes no --roll/--pitch/--yaw/--thrust/--rate/--duration");
-    }
-    args.action = Action::kSetpointStdin;
-  } else if (is_setpoint && (!thrust_given || !duration_given)) {
-    return fail("setpoint needs --thrust and --duration (or --stdin)");
-  }
+  parsed.error = result.outcome == cli::Outcome::kBad
+                     ? result.error
+                     : combinationError(args, command, stdin_input, stream);
   return parsed;
 }
 
