@@ -45,7 +45,16 @@ add_test(NAME qrecover_sim_times_a_free_release
 add_test(NAME qrecover_sim_says_the_wall_was_never_touched
   COMMAND ${expect} 1 "the wall was never touched in the 0.5 s flown after the release"
           $<TARGET_FILE:qrecover-sim> --after 0.5 ${CMAKE_CURRENT_SOURCE_DIR}/data/wall_out_of_reach.toml)
+# A bad command line: exit 2 and the option named; --help is the usage.
+add_test(NAME qrecover_sim_refuses_an_after_out_of_range
+  COMMAND ${expect} 2 "--after: 61 is not a number in \\(0, 60\\]"
+          $<TARGET_FILE:qrecover-sim> --after 61 ${CMAKE_CURRENT_SOURCE_DIR}/data/level_release.toml)
+add_test(NAME qrecover_sim_needs_a_scenario
+  COMMAND ${expect} 2 "SCENARIO.toml is required" $<TARGET_FILE:qrecover-sim> --baseline)
+add_test(NAME qrecover_sim_help
+  COMMAND ${expect} 0 "usage: qrecover-sim" $<TARGET_FILE:qrecover-sim> --help)
 set_tests_properties(qrecover_sim_times_a_free_release qrecover_sim_says_the_wall_was_never_touched
+  qrecover_sim_refuses_an_after_out_of_range qrecover_sim_needs_a_scenario qrecover_sim_help
   PROPERTIES LABELS unit)
 
 # The attitude estimate under a sustained tilt of the thrust (rotor drag), in closed loop.

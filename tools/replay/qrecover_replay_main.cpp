@@ -4,55 +4,61 @@
 // 2: not replayable (unreadable, a gap, a cycle with more inputs than a record keeps) or usage.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "config/Config.hpp"
 #include "config/ConfigReport.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
+#include "tools/cli/CommandLine.hpp"
 #include "tools/replay/Recording.hpp"
 #include "tools/replay/Replay.hpp"
 
 namespace {
 
-int usage() {
-  std::fputs(
-      "usage: qrecover-replay [--config FILE] RECORDING.csv...\n"
-      "  RECORDING  cycle CSV files of one daemon run, in order (qrecoverd --record, or\n"
-      "             qrecover-recorder's flight files); '#' lines are the recorder's header\n"
-      "  --config FILE  the qrecoverd.toml the daemon ran with (default: the embedded defaults,\n"
-      "                 with the guard table of /etc/qrecover/, where the package installs it)\n"
-      "exit status: 0 no difference, 1 differences, 2 not replayable or usage\n",
-      stderr);
-  return 2;
+const char* const kUsage =
+    "usage: qrecover-replay [--config FILE] RECORDING.csv...\n"
+    "  RECORDING  cycle CSV files of one daemon run, in order (qrecoverd --record, or\n"
+    "             qrecover-recorder's flight files); '#' lines are the recorder's header\n"
+    "  --config FILE  the qrecoverd.toml the daemon ran with (default: the embedded defaults,\n"
+    "                 with the guard table of /etc/qrecover/, where the package installs it)\n"
+    "exit status: 0 no difference, 1 differences, 2 not replayable or usage\n";
+
+struct ReplayOptions {
+  // Without --config, only the folder of this path matters: where the package puts the table.
+  std::string config_path = "/etc/qrecover/qrecoverd.toml";
+  bool config_given = false;
+  std::vector<std::string> files;
+};
+
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, ReplayOptions& options) {
+  CLI::App app{"qrecover-replay"};
+  const CLI::Option* config = app.add_option("--config", options.config_path);
+  app.add_option("RECORDING.csv", options.files)->required();
+  const qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  options.config_given = config->count() > 0;
+  return qrecover::cli::stopStatus(parsed, "qrecover-replay", kUsage);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  ReplayOptions options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
+  }
   qrecover::config::Config config = qrecover::config::defaults();
-  // Without --config, only the folder of this path matters: where the package puts the table.
-  std::string config_path = "/etc/qrecover/qrecoverd.toml";
-  std::vector<std::string> files;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--config" && i + 1 < argc) {
-      config_path = argv[++i];
-      const auto loaded =
-          qrecover::config::loadFileOrReport(config_path, stderr, "qrecover-replay");
-      if (!loaded) {
-        return 2;
-      }
-      config = *loaded;
-    } else if (arg == "--help" || arg == "-h" || (!arg.empty() && arg.front() == '-')) {
-      return usage();
-    } else {
-      files.push_back(arg);
+  const std::string& config_path = options.config_path;
+  if (options.config_given) {
+    const auto loaded = qrecover::config::loadFileOrReport(config_path, stderr, "qrecover-replay");
+    if (!loaded) {
+      return 2;
     }
+    config = *loaded;
   }
-  if (files.empty()) {
-    return usage();
-  }
+  const std::vector<std::string>& files = options.files;
   qrecover::replay::Recording recording;
   for (const std::string& file : files) {
     std::string error;

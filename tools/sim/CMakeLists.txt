@@ -10,4 +10,4 @@ target_link_libraries(qrecover_sim PUBLIC
 add_executable(qrecover-sim qrecover_sim_main.cpp)
 qrecover_target_defaults(qrecover-sim)
 # qrecover_shell for --record: the daemon's own CSV writer, so the columns are the daemon's.
-target_link_libraries(qrecover-sim PRIVATE qrecover_sim qrecover_config qrecover_shell)
+target_link_libraries(qrecover-sim PRIVATE qrecover_sim qrecover_config qrecover_shell qrecover_cli)

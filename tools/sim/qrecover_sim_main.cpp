@@ -6,45 +6,63 @@
 //   qrecover-sim [--config FILE] [--baseline] [--after S] [--record CSV] [--truth CSV]
 //                SCENARIO.toml
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "config/Config.hpp"
 #include "config/ConfigReport.hpp"
 #include "daemon/core/RecoveryGuard.hpp"
 #include "daemon/shell/CycleCsvRecorder.hpp"
+#include "tools/cli/CommandLine.hpp"
 #include "tools/plant/GroundTruthCsv.hpp"
 #include "tools/sim/Experiment.hpp"
 
 namespace {
 
-int usage() {
-  std::fputs(
-      "usage: qrecover-sim [--config FILE] [--baseline] [--after S] [--record CSV] [--truth CSV]\n"
-      "                    SCENARIO.toml\n"
-      "\n"
-      "Flies one collision experiment in process on qrecoverd's loop core and the plant:\n"
-      "held still while the IMU comes up and the loop arms and streams a level setpoint at\n"
-      "hover thrust, then released with the scenario's velocity (and attitude and rates).\n"
-      "Prints the recovery automaton's transitions and the figures (time to the target set,\n"
-      "peak tilt and rate, altitude lost), from the wall hit, or from the release when the\n"
-      "scenario has no wall (a free release).\n"
-      "\n"
-      "  --config FILE  qrecoverd.toml (default: the embedded defaults)\n"
-      "  --baseline     recovery off: the normal controller alone, PX4-like limits\n"
-      "  --after S      seconds flown after the release (default 3)\n"
-      "  --record CSV   every cycle record, as qrecoverd --record writes it\n"
-      "  --truth CSV    the plant's ground truth every period, as qrecover-emu --truth writes it\n"
-      "                 (same clock as the record)\n",
-      stderr);
-  return 2;
-}
+const char* const kUsage =
+    "usage: qrecover-sim [--config FILE] [--baseline] [--after S] [--record CSV] [--truth CSV]\n"
+    "                    SCENARIO.toml\n"
+    "\n"
+    "Flies one collision experiment in process on qrecoverd's loop core and the plant:\n"
+    "held still while the IMU comes up and the loop arms and streams a level setpoint at\n"
+    "hover thrust, then released with the scenario's velocity (and attitude and rates).\n"
+    "Prints the recovery automaton's transitions and the figures (time to the target set,\n"
+    "peak tilt and rate, altitude lost), from the wall hit, or from the release when the\n"
+    "scenario has no wall (a free release).\n"
+    "\n"
+    "  --config FILE  qrecoverd.toml (default: the embedded defaults)\n"
+    "  --baseline     recovery off: the normal controller alone, PX4-like limits\n"
+    "  --after S      seconds flown after the release (default 3)\n"
+    "  --record CSV   every cycle record, as qrecoverd --record writes it\n"
+    "  --truth CSV    the plant's ground truth every period, as qrecover-emu --truth writes it\n"
+    "                 (same clock as the record)\n";
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
+
+struct SimOptions {
+  std::string config_path;  // empty: the embedded defaults
+  bool baseline = false;
+  double after_s = qrecover::sim::ExperimentSpec{}.after_s;
+  std::string record_path;
+  std::string truth_path;
+  std::string scenario_path;
+};
+
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, SimOptions& options) {
+  CLI::App app{"qrecover-sim"};
+  app.add_option("--config", options.config_path);
+  app.add_flag("--baseline", options.baseline);
+  app.add_option("--after", options.after_s)->check(qrecover::cli::aboveUpTo(0.0, 60.0));
+  app.add_option("--record", options.record_path);
+  app.add_option("--truth", options.truth_path);
+  app.add_option("SCENARIO.toml", options.scenario_path)->required();
+  return qrecover::cli::stopStatus(qrecover::cli::parse(app, argc, argv), "qrecover-sim", kUsage);
+}
 
 File openForWriting(const std::string& path) {
   File file(std::fopen(path.c_str(), "w"));
@@ -57,42 +75,26 @@ File openForWriting(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  SimOptions options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
+  }
   qrecover::sim::ExperimentSpec spec;
   spec.config = qrecover::config::defaults();
-  std::string scenario_path;
-  bool baseline = false;
-  std::string record_path;
-  std::string truth_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--baseline") {
-      baseline = true;
-    } else if (arg == "--config" && i + 1 < argc) {
-      const auto loaded = qrecover::config::loadFileOrReport(argv[++i], stderr, "qrecover-sim");
-      if (!loaded) {
-        return 1;
-      }
-      spec.config = *loaded;
-      spec.config_file = argv[i];
-    } else if (arg == "--after" && i + 1 < argc) {
-      spec.after_s = std::strtod(argv[++i], nullptr);
-      if (!(spec.after_s > 0.0 && spec.after_s <= 60.0)) {
-        std::fprintf(stderr, "qrecover-sim: --after must be in (0, 60] s\n");
-        return 2;
-      }
-    } else if (arg == "--record" && i + 1 < argc) {
-      record_path = argv[++i];
-    } else if (arg == "--truth" && i + 1 < argc) {
-      truth_path = argv[++i];
-    } else if (!arg.empty() && arg[0] != '-' && scenario_path.empty()) {
-      scenario_path = arg;
-    } else {
-      return usage();
+  spec.after_s = options.after_s;
+  if (!options.config_path.empty()) {
+    const auto loaded =
+        qrecover::config::loadFileOrReport(options.config_path, stderr, "qrecover-sim");
+    if (!loaded) {
+      return 1;
     }
+    spec.config = *loaded;
+    spec.config_file = options.config_path;
   }
-  if (scenario_path.empty()) {
-    return usage();
-  }
+  const std::string& scenario_path = options.scenario_path;
+  const bool baseline = options.baseline;
+  const std::string& record_path = options.record_path;
+  const std::string& truth_path = options.truth_path;
   try {
     spec.scenario = qrecover::plant::loadScenario(scenario_path);
   } catch (const qrecover::plant::ScenarioError& e) {
