@@ -49,3 +49,19 @@ qrecover_add_gtest(png_test
   SOURCES PngTest.cpp
   LIBS qrecover_reach_recovery PNG::PNG
   LABELS unit)
+
+# qrecover-reach's command line: a bad value refused with exit 2 and the option named; --list and
+# the scheme's names still work.
+set(expect ${CMAKE_SOURCE_DIR}/tests/support/expect-run)
+add_test(NAME qrecover_reach_refuses_an_unknown_scheme
+  COMMAND ${expect} 2 "--scheme: weno7 not in \\{first,eno2,weno5\\}" $<TARGET_FILE:qrecover-reach> --problem x --scheme weno7)
+add_test(NAME qrecover_reach_refuses_threads_out_of_range
+  COMMAND ${expect} 2 "--threads: 0 is not a number in \\[1, 256\\]"
+          $<TARGET_FILE:qrecover-reach> --problem x --threads 0)
+add_test(NAME qrecover_reach_needs_a_problem_or_a_config
+  COMMAND ${expect} 2 "one of --problem .* or --config is required" $<TARGET_FILE:qrecover-reach>)
+add_test(NAME qrecover_reach_lists_the_problems
+  COMMAND ${expect} 0 "[a-z]" $<TARGET_FILE:qrecover-reach> --list --scheme eno2)
+set_tests_properties(qrecover_reach_refuses_an_unknown_scheme
+  qrecover_reach_refuses_threads_out_of_range qrecover_reach_needs_a_problem_or_a_config
+  qrecover_reach_lists_the_problems PROPERTIES LABELS unit)

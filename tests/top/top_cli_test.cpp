@@ -25,10 +25,17 @@ TEST(TopCli, HelpPrintsTheUsageAndSucceeds) {
 TEST(TopCli, AValueOutOfRangeIsNamedWithItsOption) {
   const auto run = runProgram({QRECOVER_TOP_PATH, "--domain", "999"}, 10s);
   EXPECT_EQ(run.status, 2);
-  EXPECT_NE(run.output.find("--domain 999: out of range"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("--domain: 999 is not a number in [0, 232]"), std::string::npos)
+      << run.output;
   const auto unknown = runProgram({QRECOVER_TOP_PATH, "--colour"}, 10s);
   EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.output.find("--colour"), std::string::npos) << unknown.output;
   EXPECT_NE(unknown.output.find("usage: qrecover-top"), std::string::npos) << unknown.output;
+  const auto not_a_number = runProgram({QRECOVER_TOP_PATH, "--width", "wide"}, 10s);
+  EXPECT_EQ(not_a_number.status, 2);
+  EXPECT_NE(not_a_number.output.find("--width: wide is not a number in [20, 1000]"),
+            std::string::npos)
+      << not_a_number.output;
 }
 
 TEST(TopCli, OnceWithNobodyPublishingFailsAndSaysWhere) {

@@ -6,4 +6,4 @@ target_link_libraries(qrecover_montecarlo PUBLIC qrecover_sim Threads::Threads)
 
 add_executable(qrecover-montecarlo qrecover_montecarlo_main.cpp)
 qrecover_target_defaults(qrecover-montecarlo)
-target_link_libraries(qrecover-montecarlo PRIVATE qrecover_montecarlo qrecover_bench_results)
+target_link_libraries(qrecover-montecarlo PRIVATE qrecover_montecarlo qrecover_bench_results qrecover_cli)

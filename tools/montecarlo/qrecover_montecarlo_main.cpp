@@ -23,10 +23,12 @@
 #include <exception>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <string>
 
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
+#include "tools/cli/CommandLine.hpp"
 #include "tools/montecarlo/Summary.hpp"
 #include "tools/montecarlo/Sweep.hpp"
 
@@ -63,55 +65,33 @@ const char* unrepresentativeBuild() {
 #endif
 }
 
-[[noreturn]] void usage(const char* error) {
-  std::fprintf(stderr,
-               "qrecover-montecarlo: %s\n"
-               "usage: qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] "
-               "[--threads N] [--nominal] [--markdown FILE] [--csv FILE] [--file RESULTS] "
-               "[--no-record]\n",
-               error);
-  std::exit(2);
-}
+const char* const kUsage =
+    "usage: qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] [--threads N]\n"
+    "                           [--nominal] [--markdown FILE] [--csv FILE] [--file RESULTS]\n"
+    "                           [--no-record]\n";
 
-std::uint64_t number(const char* text, bool allow_zero) {
-  char* end = nullptr;
-  const unsigned long long value = std::strtoull(text, &end, 10);
-  if (end == text || *end != '\0' || (!allow_zero && value == 0)) {
-    usage("a count must be a non-negative integer (threads and runs: positive)");
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  using qrecover::cli::atLeast;
+  std::uint64_t threads = options.sweep.threads;
+  bool no_record = false;
+  CLI::App app{"qrecover-montecarlo"};
+  app.add_flag("--no-record", no_record);
+  app.add_flag("--nominal", options.nominal);
+  app.add_option("--runs", options.sweep.runs)->check(atLeast(1));
+  app.add_option("--no-collision-runs", options.sweep.free_air_runs)->check(atLeast(0));
+  app.add_option("--seed", options.sweep.seed)->check(atLeast(0));
+  app.add_option("--threads", threads)->check(atLeast(1));
+  app.add_option("--markdown", options.markdown);
+  app.add_option("--csv", options.csv);
+  app.add_option("--file", options.file);
+  const qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  options.record = !no_record;
+  options.sweep.threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, 256));
+  if (options.nominal) {
+    options.sweep.ranges = qrecover::montecarlo::EnvelopeRanges::nominalVehicle();
   }
-  return value;
-}
-
-Options parse(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (arg == "--no-record") {
-      options.record = false;
-    } else if (arg == "--nominal") {
-      options.nominal = true;
-      options.sweep.ranges = qrecover::montecarlo::EnvelopeRanges::nominalVehicle();
-    } else if (arg == "--runs" && has_value) {
-      options.sweep.runs = number(argv[++i], false);
-    } else if (arg == "--no-collision-runs" && has_value) {
-      options.sweep.free_air_runs = number(argv[++i], true);
-    } else if (arg == "--seed" && has_value) {
-      options.sweep.seed = number(argv[++i], true);
-    } else if (arg == "--threads" && has_value) {
-      options.sweep.threads =
-          static_cast<unsigned>(std::min<std::uint64_t>(number(argv[++i], false), 256));
-    } else if (arg == "--markdown" && has_value) {
-      options.markdown = argv[++i];
-    } else if (arg == "--csv" && has_value) {
-      options.csv = argv[++i];
-    } else if (arg == "--file" && has_value) {
-      options.file = argv[++i];
-    } else {
-      usage(("unexpected argument " + arg).c_str());
-    }
-  }
-  return options;
+  return qrecover::cli::stopStatus(parsed, "qrecover-montecarlo", kUsage);
 }
 
 bool writeFile(const std::string& path, const std::string& text) {
@@ -258,7 +238,10 @@ void record(const Options& options, const EnvelopeSummary& summary, double wall_
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options = parse(argc, argv);
+  Options options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
+  }
   const bool terminal = isatty(STDERR_FILENO) != 0;
   std::size_t next_report = 0;
   options.sweep.progress = [&next_report, terminal](std::size_t done, std::size_t total) {

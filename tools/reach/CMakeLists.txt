@@ -48,9 +48,9 @@ target_link_libraries(qrecover_reach_recovery PUBLIC qrecover_reach qrecover_loo
 add_executable(qrecover-reach qrecover_reach_main.cpp)
 qrecover_target_defaults(qrecover-reach)
 target_compile_options(qrecover-reach PRIVATE -O3)
-target_link_libraries(qrecover-reach PRIVATE qrecover_reach qrecover_reach_recovery)
+target_link_libraries(qrecover-reach PRIVATE qrecover_reach qrecover_reach_recovery qrecover_cli)
 
 add_executable(qrecover-reach-bench reach_bench.cpp)
 qrecover_target_defaults(qrecover-reach-bench)
 target_compile_options(qrecover-reach-bench PRIVATE -O3)
-target_link_libraries(qrecover-reach-bench PRIVATE qrecover_reach qrecover_bench_results)
+target_link_libraries(qrecover-reach-bench PRIVATE qrecover_reach qrecover_bench_results qrecover_cli)

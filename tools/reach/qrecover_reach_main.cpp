@@ -13,10 +13,13 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "config/ConfigLoader.hpp"
+#include "tools/cli/CommandLine.hpp"
 #include "tools/reach/GuardTableWriter.hpp"
 #include "tools/reach/Problems.hpp"
 #include "tools/reach/RecoverySets.hpp"
@@ -37,95 +40,69 @@ struct Options {
   bool idling = true;
 };
 
-[[noreturn]] void usage(const std::string& error) {
-  std::fprintf(stderr,
-               "qrecover-reach: %s\n"
-               "usage: qrecover-reach --problem NAME [--out FILE] [--threads N] "
-               "[--precision float|double] [--scheme first|eno2|weno5] "
-               "[--dissipation global|local] [--rk 1|2|3] [--cfl X] [--horizon T] "
-               "[--converge RATE] | --list\n"
-               "       qrecover-reach --config FILE [--out TABLE] [--png FILE] [--no-idling] "
-               "[--threads N]\n",
-               error.c_str());
-  std::exit(2);
+const char* const kUsage =
+    "usage: qrecover-reach --problem NAME [--out FILE] [--threads N] [--precision float|double]\n"
+    "                      [--scheme first|eno2|weno5] [--dissipation global|local] [--rk 1|2|3]\n"
+    "                      [--cfl X] [--horizon T] [--converge RATE] | --list\n"
+    "       qrecover-reach --config FILE [--out TABLE] [--png FILE] [--no-idling] [--threads N]\n";
+
+// The solver's options; the names of --scheme and --dissipation into `scheme` and `dissipation`.
+void addSolverOptions(CLI::App& app, Options& o, std::string& scheme, std::string& dissipation) {
+  app.add_option("--scheme", scheme)->check(CLI::IsMember({"first", "eno2", "weno5"}));
+  app.add_option("--dissipation", dissipation)->check(CLI::IsMember({"global", "local"}));
+  app.add_option("--rk", o.solver.rungeKuttaOrder);
+  app.add_option("--cfl", o.solver.cfl);
+  app.add_option("--horizon", o.horizon);
+  app.add_option("--converge", o.solver.convergenceRate);
 }
 
-double number(const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0') {
-    usage(std::string("not a number: ") + text);
+void applySolverNames(const std::string& scheme, const std::string& dissipation, Options& o) {
+  const std::map<std::string, Scheme> schemes{
+      {"first", Scheme::kUpwindFirst}, {"eno2", Scheme::kEno2}, {"weno5", Scheme::kWeno5}};
+  if (!scheme.empty()) {
+    o.solver.scheme = schemes.at(scheme);
   }
-  return v;
+  if (!dissipation.empty()) {
+    o.solver.dissipation = dissipation == "global" ? Dissipation::kGlobal : Dissipation::kLocal;
+  }
 }
 
-Options parse(int argc, char** argv) {
-  Options o;
+// The command line into `o`; the exit status when the program is not to go on (--list too).
+std::optional<int> parseCommandLine(int argc, char** argv, Options& o) {
   o.threads = std::max(1U, std::thread::hardware_concurrency());
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool has = i + 1 < argc;
-    if (arg == "--list") {
-      for (const char* name : kProblemNames) {
-        std::printf("%s\n", name);
-      }
-      std::exit(0);
-    } else if (arg == "--config" && has) {
-      o.config = argv[++i];
-    } else if (arg == "--png" && has) {
-      o.png = argv[++i];
-    } else if (arg == "--no-idling") {
-      o.idling = false;
-    } else if (arg == "--problem" && has) {
-      o.problem = argv[++i];
-    } else if (arg == "--out" && has) {
-      o.out = argv[++i];
-    } else if (arg == "--threads" && has) {
-      const double t = number(argv[++i]);
-      if (t < 1 || t > 256) {
-        usage("--threads 1..256");
-      }
-      o.threads = static_cast<std::size_t>(t);
-    } else if (arg == "--precision" && has) {
-      const std::string p = argv[++i];
-      if (p != "float" && p != "double") {
-        usage("--precision float|double");
-      }
-      o.single = p == "float";
-    } else if (arg == "--scheme" && has) {
-      const std::string s = argv[++i];
-      if (s == "first") {
-        o.solver.scheme = Scheme::kUpwindFirst;
-      } else if (s == "eno2") {
-        o.solver.scheme = Scheme::kEno2;
-      } else if (s == "weno5") {
-        o.solver.scheme = Scheme::kWeno5;
-      } else {
-        usage("--scheme first|eno2|weno5");
-      }
-    } else if (arg == "--dissipation" && has) {
-      const std::string s = argv[++i];
-      if (s != "global" && s != "local") {
-        usage("--dissipation global|local");
-      }
-      o.solver.dissipation = s == "global" ? Dissipation::kGlobal : Dissipation::kLocal;
-    } else if (arg == "--rk" && has) {
-      o.solver.rungeKuttaOrder = static_cast<int>(number(argv[++i]));
-    } else if (arg == "--cfl" && has) {
-      o.solver.cfl = number(argv[++i]);
-    } else if (arg == "--horizon" && has) {
-      o.horizon = number(argv[++i]);
-    } else if (arg == "--converge" && has) {
-      o.solver.convergenceRate = number(argv[++i]);
-    } else {
-      usage("unexpected argument " + arg);
+  bool list = false;
+  bool no_idling = false;
+  std::string precision = "float";
+  std::string scheme;
+  std::string dissipation;
+  CLI::App app{"qrecover-reach"};
+  app.add_flag("--list", list);
+  app.add_option("--config", o.config);
+  app.add_option("--png", o.png);
+  app.add_flag("--no-idling", no_idling);
+  app.add_option("--problem", o.problem);
+  app.add_option("--out", o.out);
+  app.add_option("--threads", o.threads)->check(qrecover::cli::within(1, 256));
+  app.add_option("--precision", precision)->check(CLI::IsMember({"float", "double"}));
+  addSolverOptions(app, o, scheme, dissipation);
+  qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  if (parsed.outcome == qrecover::cli::Outcome::kRun && list) {
+    for (const char* name : kProblemNames) {
+      std::printf("%s\n", name);
     }
+    return 0;
   }
-  if (o.problem.empty() == o.config.empty()) {
-    usage("one of --problem (--list names them) or --config is required");
+  if (parsed.outcome == qrecover::cli::Outcome::kRun && o.problem.empty() == o.config.empty()) {
+    parsed = {qrecover::cli::Outcome::kBad,
+              "one of --problem (--list names them) or --config is required"};
   }
+  if (parsed.outcome == qrecover::cli::Outcome::kRun) {
+    applySolverNames(scheme, dissipation, o);
+  }
+  o.idling = !no_idling;
+  o.single = precision == "float";
   o.solver.threads = o.threads;
-  return o;
+  return qrecover::cli::stopStatus(parsed, "qrecover-reach", kUsage);
 }
 
 template <class Real>
@@ -191,7 +168,10 @@ int runRecovery(const Options& o) {
 
 int main(int argc, char** argv) {
   try {
-    const Options o = parse(argc, argv);
+    Options o;
+    if (const std::optional<int> status = parseCommandLine(argc, argv, o)) {
+      return *status;
+    }
     if (!o.config.empty()) {
       return runRecovery(o);
     }

@@ -8,13 +8,14 @@
 #include <unistd.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "config/Config.hpp"
 #include "config/ConfigReport.hpp"
 #include "telemetry/DdsPublisher.hpp"
+#include "tools/cli/CommandLine.hpp"
 #include "tools/top/DashboardRender.hpp"
 #include "tools/top/Terminal.hpp"
 #include "tools/top/TopSubscriber.hpp"
@@ -26,44 +27,30 @@ using qrecover::top::Terminal;
 
 constexpr const char* kDefaultConfig = "/etc/qrecover/qrecoverd.toml";
 
-int usage(std::FILE* to, int status) {
-  std::fputs(
-      "usage: qrecover-top [--config FILE] [--domain N] [--interface IF] [--events N]\n"
-      "                    [--rpm-max RPM] [--once [--timeout S] [--width N]]\n"
-      "\n"
-      "A live dashboard of qrecoverd over DDS (rt/qrecover/state_lite, event, health, info):\n"
-      "vehicle state and mode, attitude, rates, motors, battery, loop statistics, fault\n"
-      "counters and the last events. q or Ctrl-C quits.\n"
-      "\n"
-      "  --config FILE   the daemon's configuration: its [dds] domain_id and interface\n"
-      "                  (default /etc/qrecover/qrecoverd.toml if it exists, else the\n"
-      "                  embedded defaults: domain 0 on lo); CYCLONEDDS_URI applies as for\n"
-      "                  the daemon\n"
-      "  --domain N      the DDS domain id, over the config's\n"
-      "  --interface IF  the network interface, over the config's (\"\": CYCLONEDDS_URI's)\n"
-      "  --events N      events shown (default 8)\n"
-      "  --rpm-max RPM   ESC speed of a full bar (default 40000)\n"
-      "  --once          print one frame once the first state_lite sample arrived, and exit\n"
-      "                  (1 if none within --timeout S, default 10)\n"
-      "  --width N       columns of the --once frame (default: the terminal's, else 100)\n",
-      to);
-  return status;
-}
+const char* const kUsage =
+    "usage: qrecover-top [--config FILE] [--domain N] [--interface IF] [--events N]\n"
+    "                    [--rpm-max RPM] [--once [--timeout S] [--width N]]\n"
+    "\n"
+    "A live dashboard of qrecoverd over DDS (rt/qrecover/state_lite, event, health, info):\n"
+    "vehicle state and mode, attitude, rates, motors, battery, loop statistics, fault\n"
+    "counters and the last events. q or Ctrl-C quits.\n"
+    "\n"
+    "  --config FILE   the daemon's configuration: its [dds] domain_id and interface\n"
+    "                  (default /etc/qrecover/qrecoverd.toml if it exists, else the\n"
+    "                  embedded defaults: domain 0 on lo); CYCLONEDDS_URI applies as for\n"
+    "                  the daemon\n"
+    "  --domain N      the DDS domain id, over the config's\n"
+    "  --interface IF  the network interface, over the config's (\"\": CYCLONEDDS_URI's)\n"
+    "  --events N      events shown (default 8)\n"
+    "  --rpm-max RPM   ESC speed of a full bar (default 40000)\n"
+    "  --once          print one frame once the first state_lite sample arrived, and exit\n"
+    "                  (1 if none within --timeout S, default 10)\n"
+    "  --width N       columns of the --once frame (default: the terminal's, else 100)\n";
 
 std::int64_t monotonicNs() {
   timespec t{};
   clock_gettime(CLOCK_MONOTONIC, &t);
   return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
-}
-
-bool parseNumber(const char* text, double low, double high, double& out) {
-  char* end = nullptr;
-  const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(value >= low && value <= high)) {
-    return false;
-  }
-  out = value;
-  return true;
 }
 
 struct Options {
@@ -77,6 +64,23 @@ struct Options {
   double timeout_s = 10.0;
   double width = 0.0;
 };
+
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  using qrecover::cli::within;
+  CLI::App app{"qrecover-top"};
+  app.add_flag("--once", options.once);
+  app.add_option("--config", options.config_path);
+  const CLI::Option* interface = app.add_option("--interface", options.interface);
+  app.add_option("--domain", options.domain)->check(within(0, 232));  // Cyclone's domain ids
+  app.add_option("--events", options.events)->check(within(1, 100));
+  app.add_option("--rpm-max", options.rpm_max)->check(within(100, 1e6));
+  app.add_option("--timeout", options.timeout_s)->check(within(0.1, 3600));
+  app.add_option("--width", options.width)->check(within(20, 1000));
+  const qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  options.interface_given = interface->count() > 0;
+  return qrecover::cli::stopStatus(parsed, "qrecover-top", kUsage);
+}
 
 // Prints one frame after the first state_lite sample (and a short wait for the latched topics).
 int runOnce(qrecover::top::TopSubscriber& subscriber, DashboardSnapshot& snapshot,
@@ -134,37 +138,8 @@ int runLive(qrecover::top::TopSubscriber& subscriber, DashboardSnapshot& snapsho
 
 int main(int argc, char** argv) {
   Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool has_value = i + 1 < argc;
-    bool valid = true;
-    if (arg == "--help" || arg == "-h") {
-      return usage(stdout, 0);
-    } else if (arg == "--once") {
-      options.once = true;
-    } else if (arg == "--config" && has_value) {
-      options.config_path = argv[++i];
-    } else if (arg == "--interface" && has_value) {
-      options.interface_given = true;
-      options.interface = argv[++i];
-    } else if (arg == "--domain" && has_value) {
-      valid = parseNumber(argv[++i], 0, 232, options.domain);  // Cyclone's domain id range
-    } else if (arg == "--events" && has_value) {
-      valid = parseNumber(argv[++i], 1, 100, options.events);
-    } else if (arg == "--rpm-max" && has_value) {
-      valid = parseNumber(argv[++i], 100, 1e6, options.rpm_max);
-    } else if (arg == "--timeout" && has_value) {
-      valid = parseNumber(argv[++i], 0.1, 3600, options.timeout_s);
-    } else if (arg == "--width" && has_value) {
-      valid = parseNumber(argv[++i], 20, 1000, options.width);
-    } else {
-      return usage(stderr, 2);
-    }
-    if (!valid) {
-      std::fprintf(stderr, "qrecover-top: %s %s: out of range (see --help)\n", arg.c_str(),
-                   argv[i]);
-      return 2;
-    }
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
   }
 
   qrecover::config::Config config = qrecover::config::defaults();
