@@ -89,6 +89,19 @@ TEST(ResultsCli, UsageErrorsExitWith2AndWriteNothing) {
   EXPECT_TRUE(dir.entries().empty());
 }
 
+TEST(ResultsCli, ABadOrMissingValueIsNamedWithItsOption) {
+  TempDir dir;
+  const std::string file = "--file '" + (dir / "results.json").string() + "' ";
+  const CliRun bad = cli("record " + file + "--benchmark b --figure f --unit ns --value abc");
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.output.find("--value: abc is not a finite number"), std::string::npos)
+      << bad.output;
+  const CliRun missing = cli("import-gbench " + file);
+  EXPECT_EQ(missing.exitCode, 2);
+  EXPECT_NE(missing.output.find("--json is required"), std::string::npos) << missing.output;
+  EXPECT_TRUE(dir.entries().empty());
+}
+
 /// The result (benchmark, figure) of a results file, or null.
 nlohmann::json findResult(const nlohmann::json& json, const std::string& benchmark,
                           const std::string& figure) {

@@ -23,19 +23,19 @@ set_source_files_properties(BuildPaths.cpp PROPERTIES COMPILE_DEFINITIONS
 
 add_executable(qrecover-results qrecover_results_main.cpp)
 qrecover_target_defaults(qrecover-results)
-target_link_libraries(qrecover-results PRIVATE qrecover_bench_results)
+target_link_libraries(qrecover-results PRIVATE qrecover_bench_results qrecover_cli)
 
 add_executable(qrecover-ring-bench ring_bench.cpp)
 qrecover_target_defaults(qrecover-ring-bench)
-target_link_libraries(qrecover-ring-bench PRIVATE qrecover_bench_results Threads::Threads)
+target_link_libraries(qrecover-ring-bench PRIVATE qrecover_bench_results Threads::Threads qrecover_cli)
 
 add_executable(qrecover-estimator-bench estimator_bench.cpp)
 qrecover_target_defaults(qrecover-estimator-bench)
-target_link_libraries(qrecover-estimator-bench PRIVATE qrecover_bench_results qrecover_estimation)
+target_link_libraries(qrecover-estimator-bench PRIVATE qrecover_bench_results qrecover_estimation qrecover_cli)
 
 add_executable(qrecover-control-bench control_bench.cpp)
 qrecover_target_defaults(qrecover-control-bench)
-target_link_libraries(qrecover-control-bench PRIVATE
+target_link_libraries(qrecover-control-bench PRIVATE qrecover_cli
   qrecover_bench_results qrecover_control qrecover_estimation qrecover_loop_core
   qrecover_shipped_config_file)
 
@@ -47,13 +47,13 @@ target_link_libraries(qrecover_loop_bench PUBLIC qrecover_shell qrecover_telemet
 
 add_executable(qrecover-loop-bench loop_latency_bench.cpp)
 qrecover_target_defaults(qrecover-loop-bench)
-target_link_libraries(qrecover-loop-bench PRIVATE qrecover_loop_bench qrecover_bench_results)
+target_link_libraries(qrecover-loop-bench PRIVATE qrecover_loop_bench qrecover_bench_results qrecover_cli)
 
 # A plain Cyclone DDS subscriber of rt/qrecover/state in its own process: the delivery latency
 # beside qrecover-loop-bench --dds (tools/qrecover-bench).
 add_executable(qrecover-dds-latency dds_latency_main.cpp)
 qrecover_target_defaults(qrecover-dds-latency)
-target_link_libraries(qrecover-dds-latency PRIVATE qrecover_loop_bench qrecover_telemetry)
+target_link_libraries(qrecover-dds-latency PRIVATE qrecover_loop_bench qrecover_telemetry qrecover_cli)
 
 # The pure steps under Google Benchmark (Debian libbenchmark-dev), built whenever it is installed
 # (tools/test installs it, so the benchmarks build there and do not rot).

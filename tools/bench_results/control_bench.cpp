@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/MotionInputs.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
+#include "tools/cli/CommandLine.hpp"
 
 namespace {
 
@@ -102,36 +104,40 @@ double controllerNs(const std::vector<Input>& table, std::uint64_t steps) {
   return secondsOf(BenchClock::now() - start) * 1e9 / static_cast<double>(steps);
 }
 
-[[noreturn]] void usage(const char* error) {
-  std::fprintf(stderr,
-               "qrecover-control-bench: %s\n"
-               "usage: qrecover-control-bench [--file F] [--no-record] [--runs N] [--steps N]\n",
-               error);
-  std::exit(2);
+const char* const kUsage =
+    "usage: qrecover-control-bench [--file F] [--no-record] [--runs N] [--steps N]\n";
+
+struct Options {
+  std::string file = qrecover::bench::defaultResultsPath().string();
+  bool record = true;
+  int runs = 7;
+  std::uint64_t steps = 2'000'000;
+};
+
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  using qrecover::cli::atLeast;
+  CLI::App app{"qrecover-control-bench"};
+  app.add_option("--file", options.file);
+  app.add_flag("!--no-record", options.record);
+  app.add_option("--runs", options.runs)->check(atLeast(1));
+  app.add_option("--steps", options.steps)->check(atLeast(1));
+  return qrecover::cli::stopStatus(qrecover::cli::parse(app, argc, argv), "qrecover-control-bench",
+                                   kUsage);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  std::string file = qrecover::bench::defaultResultsPath().string();
-  bool record = true;
-  int runs = 7;
-  std::uint64_t steps = 2'000'000;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "--no-record") {
-      record = false;
-    } else if (arg == "--file" && i + 1 < argc) {
-      file = argv[++i];
-    } else if (arg == "--runs" && i + 1 < argc) {
-      runs = std::max(1, std::atoi(argv[++i]));
-    } else if (arg == "--steps" && i + 1 < argc) {
-      steps = std::max<std::uint64_t>(1, std::strtoull(argv[++i], nullptr, 10));
-    } else {
-      usage(("unexpected argument " + arg).c_str());
-    }
+  Options options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
   }
+  const std::string& file = options.file;
+  const bool record = options.record;
+  const int runs = options.runs;
+  const std::uint64_t steps = options.steps;
   const std::vector<Input> table = makeTable();
   const qrecover::daemon::RecoveryGuardLoad guard = qrecover::daemon::loadRecoveryGuard(
       qrecover::config::defaults(), qrecover::config::shippedConfigFile());

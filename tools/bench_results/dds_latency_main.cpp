@@ -16,12 +16,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "qrecover_msgs.h"
 #include "telemetry/DdsDomain.hpp"
 #include "tools/bench_results/LoopBench.hpp"
+#include "tools/cli/CommandLine.hpp"
 
 namespace {
 
@@ -31,38 +33,37 @@ std::int64_t monotonicNs() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-[[noreturn]] void usage(const std::string& error) {
-  std::fprintf(stderr,
-               "qrecover-dds-latency: %s\n"
-               "usage: qrecover-dds-latency --duration S [--domain N] [--interface NAME]\n",
-               error.c_str());
-  std::exit(2);
+const char* const kUsage =
+    "usage: qrecover-dds-latency --duration S [--domain N] [--interface NAME]\n";
+
+struct Options {
+  double duration_s = 0;
+  unsigned domain = 0;
+  std::string interface = "lo";
+};
+
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  CLI::App app{"qrecover-dds-latency"};
+  app.add_option("--duration", options.duration_s)
+      ->required()
+      ->check(qrecover::cli::aboveUpTo(0, 3600));
+  app.add_option("--domain", options.domain)->check(qrecover::cli::within(0, 232));
+  app.add_option("--interface", options.interface);
+  return qrecover::cli::stopStatus(qrecover::cli::parse(app, argc, argv), "qrecover-dds-latency",
+                                   kUsage);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  double duration_s = 0;
-  unsigned domain = 0;
-  std::string interface = "lo";
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (i + 1 >= argc) {
-      usage("unexpected argument " + arg);
-    }
-    if (arg == "--duration") {
-      duration_s = std::atof(argv[++i]);
-    } else if (arg == "--domain") {
-      domain = static_cast<unsigned>(std::atoi(argv[++i]));
-    } else if (arg == "--interface") {
-      interface = argv[++i];
-    } else {
-      usage("unexpected argument " + arg);
-    }
+  Options options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
   }
-  if (!(duration_s > 0 && duration_s <= 3600)) {
-    usage("--duration takes 0 < S <= 3600 seconds");
-  }
+  const double duration_s = options.duration_s;
+  const unsigned domain = options.domain;
+  const std::string& interface = options.interface;
   qrecover::telemetry::DdsParticipant participant(domain, interface,
                                                   qrecover::telemetry::DdsRole::kReader);
   if (!participant.ok()) {

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "config/ConfigLoader.hpp"
@@ -24,6 +25,7 @@
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/LoopBench.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
+#include "tools/cli/CommandLine.hpp"
 
 namespace {
 
@@ -40,70 +42,60 @@ struct Options {
   bool record = true;
 };
 
-[[noreturn]] void usage(const std::string& error) {
-  std::fprintf(stderr,
-               "qrecover-loop-bench: %s\n"
-               "usage: qrecover-loop-bench [--duration S] [--cpu N] [--priority P] "
-               "[--telemetry-cpu N] [--config FILE] [--phase NAME] [--file F] [--no-record] "
-               "[--allow-non-realtime] [--dds] [--dds-domain N]\n",
-               error.c_str());
-  std::exit(2);
+const char* const kUsage =
+    "usage: qrecover-loop-bench [--duration S] [--cpu N] [--priority P] [--telemetry-cpu N]\n"
+    "                           [--config FILE] [--phase NAME] [--file F] [--no-record]\n"
+    "                           [--allow-non-realtime] [--dds] [--dds-domain N]\n";
+
+// What the command line says over the configuration's [loop] and [dds] (unset: the config's).
+struct LoopOverrides {
+  std::string config_path;
+  std::optional<int> dds_domain;
+  std::optional<int> cpu;
+  std::optional<int> telemetry_cpu;
+  std::optional<int> priority;
+};
+
+// The configuration first: the other options override what it says. False if it cannot load.
+bool applyConfig(const LoopOverrides& overrides, LoopBenchOptions& bench) {
+  if (!overrides.config_path.empty()) {
+    const auto loaded = qrecover::config::loadFile(overrides.config_path);
+    if (!loaded.ok()) {
+      return false;
+    }
+    bench.config = *loaded.config;
+  }
+  bench.priority = overrides.priority.value_or(bench.config.loop.priority);
+  bench.cpu = overrides.cpu.value_or(bench.config.loop.cpu);
+  bench.telemetry_cpu = overrides.telemetry_cpu.value_or(bench.config.loop.telemetry_cpu);
+  if (overrides.dds_domain) {
+    bench.config.dds.domain_id = *overrides.dds_domain;
+  }
+  return true;
 }
 
-double number(const char* text, double low, double high) {
-  char* end = nullptr;
-  const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(value >= low && value <= high)) {
-    usage(std::string("bad value ") + text);
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  using qrecover::cli::within;
+  LoopOverrides overrides;
+  CLI::App app{"qrecover-loop-bench"};
+  app.add_flag("!--no-record", options.record);
+  app.add_flag("--allow-non-realtime", options.bench.allow_non_realtime);
+  app.add_flag("--dds", options.bench.dds);
+  app.add_option("--dds-domain", overrides.dds_domain)->check(within(0, 232));
+  app.add_option("--config", overrides.config_path);
+  app.add_option("--duration", options.bench.duration_s)->check(within(0.1, 3600.0));
+  app.add_option("--cpu", overrides.cpu)->check(within(-1, 4095));
+  app.add_option("--telemetry-cpu", overrides.telemetry_cpu)->check(within(-1, 4095));
+  app.add_option("--priority", overrides.priority)->check(within(1, 99));
+  app.add_option("--phase", options.phase);
+  app.add_option("--file", options.file);
+  qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  if (parsed.outcome == qrecover::cli::Outcome::kRun && !applyConfig(overrides, options.bench)) {
+    parsed = {qrecover::cli::Outcome::kBad,
+              "cannot load the configuration " + overrides.config_path};
   }
-  return value;
-}
-
-Options parse(int argc, char** argv) {
-  Options options;
-  // The configuration first: the other flags override what it says.
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--config") {
-      const auto loaded = qrecover::config::loadFile(argv[i + 1]);
-      if (!loaded.ok()) {
-        usage(std::string("cannot load the configuration ") + argv[i + 1]);
-      }
-      options.bench.config = *loaded.config;
-    }
-  }
-  options.bench.priority = options.bench.config.loop.priority;
-  options.bench.cpu = options.bench.config.loop.cpu;
-  options.bench.telemetry_cpu = options.bench.config.loop.telemetry_cpu;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool value = i + 1 < argc;
-    if (arg == "--no-record") {
-      options.record = false;
-    } else if (arg == "--allow-non-realtime") {
-      options.bench.allow_non_realtime = true;
-    } else if (arg == "--dds") {
-      options.bench.dds = true;
-    } else if (arg == "--dds-domain" && value) {
-      options.bench.config.dds.domain_id = static_cast<int>(number(argv[++i], 0, 232));
-    } else if (arg == "--config" && value) {
-      ++i;
-    } else if (arg == "--duration" && value) {
-      options.bench.duration_s = number(argv[++i], 0.1, 3600.0);
-    } else if (arg == "--cpu" && value) {
-      options.bench.cpu = static_cast<int>(number(argv[++i], -1, 4095));
-    } else if (arg == "--telemetry-cpu" && value) {
-      options.bench.telemetry_cpu = static_cast<int>(number(argv[++i], -1, 4095));
-    } else if (arg == "--priority" && value) {
-      options.bench.priority = static_cast<int>(number(argv[++i], 1, 99));
-    } else if (arg == "--phase" && value) {
-      options.phase = argv[++i];
-    } else if (arg == "--file" && value) {
-      options.file = argv[++i];
-    } else {
-      usage("unexpected argument " + arg);
-    }
-  }
-  return options;
+  return qrecover::cli::stopStatus(parsed, "qrecover-loop-bench", kUsage);
 }
 
 void printRow(const char* name, const Percentiles& p) {
@@ -157,7 +149,10 @@ void recordAll(const Options& options, const LoopBenchReport& report) {
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  const Options options = parse(argc, argv);
+  Options options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
+  }
   const LoopBenchReport report = qrecover::bench::runLoopBench(options.bench);
   if (!report.realtime_note.empty()) {
     std::fprintf(stderr, "qrecover-loop-bench: %s\n", report.realtime_note.c_str());

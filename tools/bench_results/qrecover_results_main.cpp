@@ -11,14 +11,11 @@
 // import-ddsperf records ddsperf ping's output O as <prefix>min_us, median_us, p99_us, max_us,
 // mean_us, roundtrips (ExternalBenchOutput.hpp).
 
-#include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -30,91 +27,42 @@
 #include "tools/bench_results/ExternalBenchOutput.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 #include "tools/bench_results/ResultsTable.hpp"
+#include "tools/cli/CommandLine.hpp"
 
 namespace {
 
 using qrecover::bench::ResultsFile;
 
-constexpr int kUsageError = 2;
-
-void printUsage(std::ostream& out) {
-  out << "usage:\n"
+std::string usage() {
+  return "usage:\n"
          "  qrecover-results record [--file F] --benchmark B --figure X --unit U --value V\n"
          "  qrecover-results show [--file F]\n"
          "  qrecover-results import-gbench [--file F] --json G [--benchmark B]\n"
          "  qrecover-results import-ddsperf [--file F] --output O [--benchmark B] [--prefix P]\n"
-         "F defaults to "
-      << qrecover::bench::defaultResultsPath().string()
-      << ".\n"
+         "F defaults to " +
+         qrecover::bench::defaultResultsPath().string() +
+         ".\n"
          "A result is keyed by (benchmark, figure): recording it again replaces it.\n";
 }
 
-struct UsageError {
-  std::string message;
+// Every subcommand's options; each reads its own.
+struct Arguments {
+  std::string file = qrecover::bench::defaultResultsPath().string();
+  std::string benchmark;
+  std::string figure;
+  std::string unit;
+  double value = 0.0;
+  std::string input;  // import-gbench --json, import-ddsperf --output
+  std::string prefix = "ddsperf_ping_";
 };
 
-// "--name value" or "--name=value" pairs; each allowed name at most once.
-std::map<std::string, std::string> parseOptions(const std::vector<std::string>& args,
-                                                const std::vector<std::string>& allowed) {
-  std::map<std::string, std::string> options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string name = args[i];
-    std::optional<std::string> value;
-    if (name.rfind("--", 0) != 0) {
-      throw UsageError{"unexpected argument '" + name + "'"};
-    }
-    name.erase(0, 2);
-    if (const auto eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name.erase(eq);
-    }
-    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-      throw UsageError{"unknown option --" + name};
-    }
-    if (!value) {
-      if (i + 1 == args.size()) {
-        throw UsageError{"--" + name + " needs a value"};
-      }
-      value = args[++i];
-    }
-    if (!options.emplace(name, *value).second) {
-      throw UsageError{"--" + name + " given twice"};
-    }
-  }
-  return options;
-}
+int record(const Arguments& a) {
+  const std::string& benchmark = a.benchmark;
+  const std::string& figure = a.figure;
+  const std::string& unit = a.unit;
+  const double value = a.value;
 
-std::string required(const std::map<std::string, std::string>& options, const std::string& name) {
-  const auto found = options.find(name);
-  if (found == options.end() || found->second.empty()) {
-    throw UsageError{"needs --" + name};
-  }
-  return found->second;
-}
-
-double parseValue(const std::string& text) {
-  errno = 0;
-  char* end = nullptr;
-  const double value = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(value)) {
-    throw UsageError{"--value '" + text + "' is not a finite number"};
-  }
-  return value;
-}
-
-std::string filePath(const std::map<std::string, std::string>& options) {
-  const auto found = options.find("file");
-  return found != options.end() ? found->second : qrecover::bench::defaultResultsPath().string();
-}
-
-int record(const std::vector<std::string>& args) {
-  const auto options = parseOptions(args, {"file", "benchmark", "figure", "unit", "value"});
-  const std::string benchmark = required(options, "benchmark");
-  const std::string figure = required(options, "figure");
-  const std::string unit = required(options, "unit");
-  const double value = parseValue(required(options, "value"));
-
-  ResultsFile results = ResultsFile::open(filePath(options));
+  ResultsFile results = ResultsFile::open(a.file);
   results.record(benchmark, figure, unit, value);
   results.save();
   std::cout << "recorded " << benchmark << " " << figure << " = "
@@ -133,18 +81,11 @@ std::string readWhole(const std::string& path) {
   return text.str();
 }
 
-std::string optional(const std::map<std::string, std::string>& options, const std::string& name,
-                     const std::string& fallback) {
-  const auto found = options.find(name);
-  return found != options.end() ? found->second : fallback;
-}
-
-int importGbench(const std::vector<std::string>& args) {
-  const auto options = parseOptions(args, {"file", "json", "benchmark"});
-  const std::string json = required(options, "json");
-  const std::string benchmark = optional(options, "benchmark", "gbench_pure_steps");
+int importGbench(const Arguments& a) {
+  const std::string& json = a.input;
+  const std::string benchmark = a.benchmark.empty() ? "gbench_pure_steps" : a.benchmark;
   const auto figures = qrecover::bench::parseGbenchJson(readWhole(json), json);
-  ResultsFile results = ResultsFile::open(filePath(options));
+  ResultsFile results = ResultsFile::open(a.file);
   for (const auto& figure : figures) {
     const double ns = std::round(figure.real_ns * 10.0) / 10.0;
     const double cpu_ns = std::round(figure.cpu_ns * 10.0) / 10.0;
@@ -158,13 +99,12 @@ int importGbench(const std::vector<std::string>& args) {
   return EXIT_SUCCESS;
 }
 
-int importDdsperf(const std::vector<std::string>& args) {
-  const auto options = parseOptions(args, {"file", "output", "benchmark", "prefix"});
-  const std::string output = required(options, "output");
-  const std::string benchmark = optional(options, "benchmark", "dds_latency");
-  const std::string prefix = optional(options, "prefix", "ddsperf_ping_");
+int importDdsperf(const Arguments& a) {
+  const std::string& output = a.input;
+  const std::string benchmark = a.benchmark.empty() ? "dds_latency" : a.benchmark;
+  const std::string& prefix = a.prefix;
   const auto p = qrecover::bench::parseDdsperfPing(readWhole(output), output);
-  ResultsFile results = ResultsFile::open(filePath(options));
+  ResultsFile results = ResultsFile::open(a.file);
   auto round = [](double us) { return std::round(us * 10.0) / 10.0; };
   const std::vector<std::pair<std::string, double>> figures = {{"min_us", round(p.min_us)},
                                                                {"median_us", round(p.median_us)},
@@ -181,10 +121,9 @@ int importDdsperf(const std::vector<std::string>& args) {
   return EXIT_SUCCESS;
 }
 
-int show(const std::vector<std::string>& args) {
-  const auto options = parseOptions(args, {"file"});
+int show(const Arguments& a) {
   // Showing needs no run context; skip probing git and the machine.
-  const ResultsFile results = ResultsFile::open(filePath(options), {});
+  const ResultsFile results = ResultsFile::open(a.file, {});
   const auto all = results.results();
   if (all.empty()) {
     std::cout << "no results in " << results.path().string() << "\n";
@@ -194,38 +133,58 @@ int show(const std::vector<std::string>& args) {
   return EXIT_SUCCESS;
 }
 
+// The subcommands, each with its options (a value checked, a required one required).
+void addCommands(CLI::App& app, Arguments& a) {
+  app.require_subcommand(1);
+  CLI::App* record = app.add_subcommand("record");
+  record->add_option("--file", a.file);
+  record->add_option("--benchmark", a.benchmark)->required();
+  record->add_option("--figure", a.figure)->required();
+  record->add_option("--unit", a.unit)->required();
+  record->add_option("--value", a.value)->required()->check(qrecover::cli::finite());
+  app.add_subcommand("show")->add_option("--file", a.file);
+  CLI::App* gbench = app.add_subcommand("import-gbench");
+  gbench->add_option("--file", a.file);
+  gbench->add_option("--json", a.input)->required();
+  gbench->add_option("--benchmark", a.benchmark);
+  CLI::App* ddsperf = app.add_subcommand("import-ddsperf");
+  ddsperf->add_option("--file", a.file);
+  ddsperf->add_option("--output", a.input)->required();
+  ddsperf->add_option("--benchmark", a.benchmark);
+  ddsperf->add_option("--prefix", a.prefix);
+  app.add_subcommand("help");
+}
+
+int run(const CLI::App& app, const Arguments& a) {
+  const std::string command = app.get_subcommands().front()->get_name();
+  if (command == "record") {
+    return record(a);
+  }
+  if (command == "show") {
+    return show(a);
+  }
+  if (command == "import-gbench") {
+    return importGbench(a);
+  }
+  if (command == "import-ddsperf") {
+    return importDdsperf(a);
+  }
+  std::cout << usage();  // help
+  return EXIT_SUCCESS;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) {
-    printUsage(std::cerr);
-    return kUsageError;
+  Arguments arguments;
+  CLI::App app{"qrecover-results"};
+  addCommands(app, arguments);
+  if (const std::optional<int> status = qrecover::cli::stopStatus(
+          qrecover::cli::parse(app, argc, argv), "qrecover-results", usage())) {
+    return *status;
   }
-  const std::string& command = args.front();
-  const std::vector<std::string> rest(args.begin() + 1, args.end());
   try {
-    if (command == "record") {
-      return record(rest);
-    }
-    if (command == "show") {
-      return show(rest);
-    }
-    if (command == "import-gbench") {
-      return importGbench(rest);
-    }
-    if (command == "import-ddsperf") {
-      return importDdsperf(rest);
-    }
-    if (command == "--help" || command == "-h" || command == "help") {
-      printUsage(std::cout);
-      return EXIT_SUCCESS;
-    }
-    throw UsageError{"unknown command '" + command + "'"};
-  } catch (const UsageError& error) {
-    std::cerr << "qrecover-results: " << error.message << "\n";
-    printUsage(std::cerr);
-    return kUsageError;
+    return run(app, arguments);
   } catch (const std::exception& error) {
     std::cerr << "qrecover-results: " << error.what() << "\n";
     return EXIT_FAILURE;

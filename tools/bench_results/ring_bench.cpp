@@ -37,6 +37,7 @@
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/OtherWorkMeter.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
+#include "tools/cli/CommandLine.hpp"
 
 namespace {
 
@@ -206,44 +207,22 @@ double medianOfRuns(int runs, F&& run) {
   return median(values);
 }
 
-[[noreturn]] void usage(const char* error) {
-  std::fprintf(stderr,
-               "qrecover-ring-bench: %s\n"
-               "usage: qrecover-ring-bench [--file F] [--no-record] [--runs N] [--pairs N] "
-               "[--records N]\n",
-               error);
-  std::exit(2);
-}
+const char* const kUsage =
+    "usage: qrecover-ring-bench [--file F] [--no-record] [--runs N] [--pairs N] [--records N]\n";
 
-std::uint64_t positive(const char* text) {
-  char* end = nullptr;
-  const unsigned long long value = std::strtoull(text, &end, 10);
-  if (end == text || *end != '\0' || value == 0) {
-    usage("a count must be a positive integer");
-  }
-  return value;
-}
-
-Options parse(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool hasValue = i + 1 < argc;
-    if (arg == "--no-record") {
-      options.record = false;
-    } else if (arg == "--file" && hasValue) {
-      options.file = argv[++i];
-    } else if (arg == "--runs" && hasValue) {
-      options.runs = static_cast<int>(std::min<std::uint64_t>(positive(argv[++i]), 1000));
-    } else if (arg == "--pairs" && hasValue) {
-      options.pairs = positive(argv[++i]);
-    } else if (arg == "--records" && hasValue) {
-      options.records = positive(argv[++i]);
-    } else {
-      usage(("unexpected argument " + arg).c_str());
-    }
-  }
-  return options;
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  using qrecover::cli::atLeast;
+  std::uint64_t runs = static_cast<std::uint64_t>(options.runs);
+  CLI::App app{"qrecover-ring-bench"};
+  app.add_option("--file", options.file);
+  app.add_flag("!--no-record", options.record);
+  app.add_option("--runs", runs)->check(atLeast(1));
+  app.add_option("--pairs", options.pairs)->check(atLeast(1));
+  app.add_option("--records", options.records)->check(atLeast(1));
+  const qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  options.runs = static_cast<int>(std::min<std::uint64_t>(runs, 1000));
+  return qrecover::cli::stopStatus(parsed, "qrecover-ring-bench", kUsage);
 }
 
 }  // namespace
@@ -251,7 +230,10 @@ Options parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   // Line-buffered even into a pipe, so figures and warnings stay in order.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  const Options options = parse(argc, argv);
+  Options options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
+  }
   const auto cpus = twoCpus();
   const qrecover::bench::OtherWorkMeter otherWork;
   const auto runStart = Clock::now();

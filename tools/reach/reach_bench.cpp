@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +28,7 @@
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/OtherWorkMeter.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
+#include "tools/cli/CommandLine.hpp"
 #include "tools/reach/Problems.hpp"
 #include "tools/reach/Solver.hpp"
 
@@ -102,46 +104,29 @@ Figures measure(const char* benchmark, double reference, const Options& options,
   return f;
 }
 
-[[noreturn]] void usage(const char* error) {
-  std::fprintf(stderr,
-               "qrecover-reach-bench: %s\n"
-               "usage: qrecover-reach-bench [--file F] [--no-record] [--runs N] [--threads N]\n",
-               error);
-  std::exit(2);
-}
+const char* const kUsage =
+    "usage: qrecover-reach-bench [--file F] [--no-record] [--runs N] [--threads N]\n";
 
-Options parse(int argc, char** argv) {
-  Options options;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const bool hasValue = i + 1 < argc;
-    if (arg == "--no-record") {
-      options.record = false;
-    } else if (arg == "--file" && hasValue) {
-      options.file = argv[++i];
-    } else if ((arg == "--runs" || arg == "--threads") && hasValue) {
-      char* end = nullptr;
-      const long value = std::strtol(argv[++i], &end, 10);
-      if (*end != '\0' || value < 1 || value > 256) {
-        usage("a count must be 1..256");
-      }
-      if (arg == "--runs") {
-        options.runs = static_cast<int>(value);
-      } else {
-        options.threads = static_cast<std::size_t>(value);
-      }
-    } else {
-      usage(("unexpected argument " + arg).c_str());
-    }
-  }
-  return options;
+// The command line into `options`; the exit status when the program is not to go on.
+std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
+  using qrecover::cli::within;
+  CLI::App app{"qrecover-reach-bench"};
+  app.add_option("--file", options.file);
+  app.add_flag("!--no-record", options.record);
+  app.add_option("--runs", options.runs)->check(within(1, 256));
+  app.add_option("--threads", options.threads)->check(within(1, 256));
+  return qrecover::cli::stopStatus(qrecover::cli::parse(app, argc, argv), "qrecover-reach-bench",
+                                   kUsage);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  const Options options = parse(argc, argv);
+  Options options;
+  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
+    return *status;
+  }
   std::printf("%zu thread(s), float, WENO5 + TVD RK3, CFL 0.75, global Lax-Friedrichs\n",
               options.threads);
   std::vector<Figures> figures;
