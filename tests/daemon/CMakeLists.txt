@@ -72,7 +72,7 @@ qrecover_add_gtest(period_scheduler_test
 
 qrecover_add_gtest(cycle_csv_recorder_test
   SOURCES cycle_csv_recorder_test.cpp
-  LIBS qrecover_shell
+  LIBS qrecover_shell qrecover_test_support
   LABELS unit)
 
 # The flight-state file and the systemd service thread's decisions (watchdog, READY, STATUS).

@@ -3,24 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "daemon/shell/CycleCsvRecorder.hpp"
+#include "tests/support/CsvTable.hpp"
 
 namespace qrecover::daemon {
 namespace {
 
-std::vector<std::string> cells(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream stream(line);
-  std::string cell;
-  while (std::getline(stream, cell, ',')) {
-    out.push_back(cell);
-  }
-  return out;
-}
+using testing::CsvTable;
 
 TEST(CycleCsvRecorder, OneLinePerCycleWithTheHeadersColumns) {
   CycleRecord r;
@@ -36,18 +28,11 @@ TEST(CycleCsvRecorder, OneLinePerCycleWithTheHeadersColumns) {
   r.esc_rpm = {1800, 1801, 1802, -1};
   r.missed_periods = 3;
 
-  const std::vector<std::string> header = cells(kCycleCsvHeader);
-  const std::vector<std::string> line = cells(cycleCsvLine(r));
-  ASSERT_EQ(line.size(), header.size());
-  auto at = [&](const std::string& name) {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) {
-        return line[i];
-      }
-    }
-    ADD_FAILURE() << "no column " << name;
-    return std::string();
-  };
+  // A line with fewer or more cells than the header is no row of the table.
+  const CsvTable table =
+      CsvTable::fromText(std::string(kCycleCsvHeader) + "\n" + cycleCsvLine(r) + "\n");
+  ASSERT_EQ(table.rows(), 1U);
+  auto at = [&](const std::string& name) { return table.text(0, table.column(name)); };
   EXPECT_EQ(at("time_ns"), "123456789012");
   EXPECT_EQ(at("cycle"), "42");
   EXPECT_EQ(at("state"), "ARMED");

@@ -2,7 +2,7 @@
 # the loopback interface with the project's publisher (host: Cyclone runs on lo without the VM).
 qrecover_add_gtest(flight_recorder_test
   SOURCES FlightRecorderTest.cpp WriterTrustTest.cpp
-  LIBS qrecover_recorder
+  LIBS qrecover_recorder qrecover_test_support
   LABELS unit)
 
 qrecover_add_gtest(recorder_dds_test

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "daemon/shell/CycleCsvRecorder.hpp"
+#include "tests/support/CsvTable.hpp"
 #include "tools/recorder/FlightRecorder.hpp"
 #include "tools/recorder/RecorderOptions.hpp"
 
@@ -20,6 +21,7 @@ namespace {
 
 using daemon::CycleRecord;
 using daemon::VehicleState;
+using qrecover::testing::CsvTable;
 
 class FlightRecorderTest : public ::testing::Test {
  protected:
@@ -41,28 +43,14 @@ class FlightRecorderTest : public ::testing::Test {
     return r;
   }
 
-  // Every non-comment line after the header of each cycles file, by file number.
-  [[nodiscard]] std::vector<std::vector<std::string>> cycleLines() const {
-    std::vector<std::vector<std::string>> files;
+  // Each cycles file, by file number.
+  [[nodiscard]] std::vector<CsvTable> cycleFiles() const {
+    std::vector<CsvTable> files;
     for (const auto& [number, bytes] : recordingPairs(dir_)) {
       char name[64];
       std::snprintf(name, sizeof name, "qrecover-%06llu.csv",
                     static_cast<unsigned long long>(number));
-      std::ifstream in(dir_ / name);
-      std::vector<std::string> lines;
-      std::string line;
-      bool header = false;
-      while (std::getline(in, line)) {
-        if (line.empty() || line.front() == '#') {
-          continue;
-        }
-        if (!header) {
-          header = true;
-          continue;
-        }
-        lines.push_back(line);
-      }
-      files.push_back(lines);
+      files.push_back(CsvTable::read((dir_ / name).string()));
     }
     return files;
   }
@@ -94,11 +82,11 @@ TEST_F(FlightRecorderTest, AFilePairPerFlightWithTheInfoHeader) {
     EXPECT_EQ(recorder.stats().cycles, 30U);
     EXPECT_EQ(recorder.stats().events, 1U);
   }
-  const auto files = cycleLines();
+  const auto files = cycleFiles();
   ASSERT_EQ(files.size(), 3U);
-  EXPECT_EQ(files[0].size(), 10U);  // 0..9, before the first arming
-  EXPECT_EQ(files[1].size(), 10U);  // 10..19: the flight and the time on the ground after it
-  EXPECT_EQ(files[2].size(), 10U);
+  EXPECT_EQ(files[0].rows(), 10U);  // 0..9, before the first arming
+  EXPECT_EQ(files[1].rows(), 10U);  // 10..19: the flight and the time on the ground after it
+  EXPECT_EQ(files[2].rows(), 10U);
   std::ifstream first(dir_ / "qrecover-000002.csv");
   std::stringstream text;
   text << first.rdbuf();
@@ -136,11 +124,11 @@ TEST_F(FlightRecorderTest, PartsAtTheFileCapAndTheTotalCapDeletesTheOldest) {
   for (std::size_t i = 1; i < pairs.size(); ++i) {
     EXPECT_EQ(pairs[i].first, pairs[i - 1].first + 1);
   }
-  const auto files = cycleLines();
+  const auto files = cycleFiles();
   ASSERT_FALSE(files.empty());
-  const std::string& last = files.back().back();
-  const std::size_t comma = last.find(',');
-  EXPECT_EQ(last.substr(comma + 1, last.find(',', comma + 1) - comma - 1), "1999");
+  const CsvTable& last = files.back();
+  ASSERT_GT(last.rows(), 0U);
+  EXPECT_EQ(last.text(last.rows() - 1, last.column("cycle")), "1999");
   EXPECT_EQ(written, 2000U);
 }
 

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "telemetry/DdsPublisher.hpp"
+#include "tests/support/CsvTable.hpp"
 #include "tests/support/Subprocess.hpp"
 #include "tools/recorder/FlightRecorder.hpp"
 #include "tools/replay/Recording.hpp"
@@ -28,6 +29,7 @@ using qrecover::daemon::EventKind;
 using qrecover::daemon::EventRecord;
 using qrecover::daemon::Record;
 using qrecover::daemon::VehicleState;
+using qrecover::testing::CsvTable;
 
 std::uint32_t testDomain() {
   return 120 + static_cast<std::uint32_t>(getpid()) % 80;
@@ -157,11 +159,7 @@ TEST(RecorderDds, EveryCycleAndEventLandsInFlightFilesWithTheHeader) {
           << part.cycles.front().cycle;
     }
     all.cycles.insert(all.cycles.end(), part.cycles.begin(), part.cycles.end());
-    std::ifstream in(dir / (std::string(name) + ".events.csv"));
-    std::string line;
-    while (std::getline(in, line)) {
-      event_lines += (!line.empty() && line.front() != '#' && line.rfind("seq,", 0) != 0) ? 1U : 0U;
-    }
+    event_lines += CsvTable::read((dir / (std::string(name) + ".events.csv")).string()).rows();
   }
   EXPECT_EQ(files_with_header, pairs.size()) << recorder.output();
   EXPECT_EQ(arming_files, 2U);

@@ -8,3 +8,8 @@ target_link_libraries(qrecover_test_support PUBLIC Threads::Threads PRIVATE qrec
 # replaces the global allocation functions of the whole binary.
 add_library(qrecover_alloc_counter OBJECT AllocationCounter.cpp)
 qrecover_target_defaults(qrecover_alloc_counter)
+
+qrecover_add_gtest(csv_table_test
+  SOURCES CsvTableTest.cpp
+  LIBS qrecover_test_support
+  LABELS unit)

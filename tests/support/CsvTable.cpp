@@ -17,17 +17,36 @@ std::vector<std::string> split(const std::string& line) {
   return cells;
 }
 
+// The next line that is not a comment.
+bool nextLine(std::istream& in, std::string& line) {
+  while (std::getline(in, line)) {
+    if (line.empty() || line.front() != '#') {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 CsvTable CsvTable::read(const std::string& path) {
-  CsvTable table;
   std::ifstream in(path);
+  return read(in);
+}
+
+CsvTable CsvTable::fromText(const std::string& text) {
+  std::istringstream in(text);
+  return read(in);
+}
+
+CsvTable CsvTable::read(std::istream& in) {
+  CsvTable table;
   std::string line;
-  if (!std::getline(in, line)) {
+  if (!nextLine(in, line)) {
     return table;
   }
   table.header_ = split(line);
-  while (std::getline(in, line)) {
+  while (nextLine(in, line)) {
     std::vector<std::string> cells = split(line);
     if (cells.size() == table.header_.size()) {  // a torn last line is not a row
       table.rows_.push_back(std::move(cells));

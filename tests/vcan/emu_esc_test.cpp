@@ -8,16 +8,18 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <map>
-#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "can/SocketCanTransport.hpp"
 #include "can/esc/EscLink.hpp"
 #include "can/esc/EscLinkFromConfig.hpp"
 #include "config/ConfigLoader.hpp"
+#include "tests/support/CsvTable.hpp"
+#include "tests/support/EscTrace.hpp"
 #include "tests/support/VcanLink.hpp"
 #include "tests/vcan/emu_process.hpp"
 
@@ -25,7 +27,10 @@ namespace qrecover {
 namespace {
 
 using testing::ChildProcess;
+using testing::CsvTable;
+using testing::EscTraceLine;
 using testing::monotonicNs;
+using testing::readEscTrace;
 using testing::ScratchDir;
 using testing::VcanLink;
 
@@ -33,30 +38,13 @@ constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kS = 1'000 * kMs;
 constexpr std::int64_t kCommandPeriodNs = 2'500'000;  // 400 Hz, as PX4 at most
 
-struct TraceLine {
-  std::int64_t time_ns = 0;
-  int node_id = 0;
-  int output = 0;
-  std::string reason;
-};
-
 // The trace CSV by node id, in file order.
-std::map<int, std::vector<TraceLine>> readTrace(const std::filesystem::path& path) {
-  std::map<int, std::vector<TraceLine>> by_node;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  EXPECT_EQ(line, "time_ns,node_id,esc_index,output,reason");
-  while (std::getline(in, line)) {
-    std::istringstream fields(line);
-    std::string time, node, index, output, reason;
-    std::getline(fields, time, ',');
-    std::getline(fields, node, ',');
-    std::getline(fields, index, ',');
-    std::getline(fields, output, ',');
-    std::getline(fields, reason, ',');
-    TraceLine parsed{std::stoll(time), std::stoi(node), std::stoi(output), reason};
-    by_node[parsed.node_id].push_back(parsed);
+std::map<int, std::vector<EscTraceLine>> readTrace(const std::filesystem::path& path) {
+  EXPECT_EQ(CsvTable::read(path.string()).header(),
+            (std::vector<std::string>{"time_ns", "node_id", "esc_index", "output", "reason"}));
+  std::map<int, std::vector<EscTraceLine>> by_node;
+  for (EscTraceLine& line : readEscTrace(path.string())) {
+    by_node[line.node].push_back(std::move(line));
   }
   return by_node;
 }
@@ -167,15 +155,15 @@ TEST(EmuVcan, EscsSpinUpOnCommandAndStopAbout250MsAfterTheLastOne) {
   for (const int node : loaded.config->esc.node_ids) {
     SCOPED_TRACE("ESC node " + std::to_string(node));
     ASSERT_TRUE(by_node.contains(node));
-    const std::vector<TraceLine>& lines = by_node.at(node);
+    const std::vector<EscTraceLine>& lines = by_node.at(node);
     ASSERT_GE(lines.size(), 3U);
     EXPECT_EQ(lines.front().reason, "start");
     bool spun = false;
-    for (const TraceLine& line : lines) {
+    for (const EscTraceLine& line : lines) {
       spun = spun || (line.reason == "command" && line.output == 4000);
     }
     EXPECT_TRUE(spun);
-    const TraceLine& stop = lines.back();
+    const EscTraceLine& stop = lines.back();
     EXPECT_EQ(stop.reason, "timeout");
     EXPECT_EQ(stop.output, 0);
     // No earlier than 250 ms after the last command was sent (a few ms of slack for the

@@ -7,12 +7,12 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "can/SocketCanTransport.hpp"
+#include "tests/support/CsvTable.hpp"
 #include "tests/support/VcanLink.hpp"
 #include "tests/vcan/emu_process.hpp"
 
@@ -234,15 +234,15 @@ TEST(EscBenchVcan, MotorSpinsOneEmulatedEscAndStopsIt) {
 
   // Motor 2 is node 21: 50 % is 4096, then zero from the tool's closing zeros (not a timeout),
   // then nothing more to do when DISARMED arrives. The other ESCs never moved.
-  std::ifstream in(trace);
-  std::string line;
+  const testing::CsvTable table = testing::CsvTable::read(trace.string());
   std::vector<std::string> node21, others;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    const std::string rest = line.substr(line.find(',') + 1);
-    if (rest.rfind("21,", 0) == 0) {
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    const std::vector<std::string>& cells = table.row(row);
+    // node_id,esc_index,output,reason: the line without its time
+    const std::string rest = cells[1] + "," + cells[2] + "," + cells[3] + "," + cells[4];
+    if (cells[1] == "21") {
       node21.push_back(rest);
-    } else if (rest.find(",start") == std::string::npos) {
+    } else if (cells[4] != "start") {
       others.push_back(rest);
     }
   }

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/CsvTable.hpp"
 #include "tests/support/DaemonBinary.hpp"
 #include "tests/support/ShippedFiles.hpp"
 #include "tests/support/Subprocess.hpp"
@@ -270,33 +271,17 @@ TEST_F(FaultScenarioOnVcan, TheRealLoopStalledByItsFlagReportsItsMissedPeriods) 
   EXPECT_LE(sumOfValues("overrun"), missed) << log;
   // The record: across the stalled cycle (index 7999) the missed periods rose by the stall's 100
   // at least (the VM may sleep longer, or lose records, which only adds).
-  std::ifstream csv(record);
-  std::string row;
-  std::getline(csv, row);  // the header names the column
-  std::size_t missed_column = 0;
-  {
-    std::stringstream names(row);
-    std::size_t index = 0;
-    for (std::string name; std::getline(names, name, ','); ++index) {
-      if (name == "missed_periods") {
-        missed_column = index;
-      }
-    }
-  }
-  ASSERT_GT(missed_column, 1U) << row;
+  const qrecover::testing::CsvTable csv = qrecover::testing::CsvTable::read(record);
+  ASSERT_GT(csv.rows(), 0U);
+  const std::size_t cycle_column = csv.column("cycle");
+  const std::size_t missed_column = csv.column("missed_periods");
   std::uint64_t before = 0;
   std::uint64_t after = 0;
   bool have_before = false;
   bool have_after = false;
-  while (std::getline(csv, row)) {
-    std::vector<std::string> fields;
-    std::stringstream cells(row);
-    for (std::string cell; std::getline(cells, cell, ',');) {
-      fields.push_back(cell);
-    }
-    ASSERT_GT(fields.size(), missed_column) << row;
-    const std::uint64_t cycle = std::stoull(fields[1]);
-    const std::uint64_t row_missed = std::stoull(fields[missed_column]);
+  for (std::size_t row = 0; row < csv.rows(); ++row) {
+    const auto cycle = static_cast<std::uint64_t>(csv.integer(row, cycle_column));
+    const auto row_missed = static_cast<std::uint64_t>(csv.integer(row, missed_column));
     if (cycle <= 7999U) {
       before = row_missed;
       have_before = true;
