@@ -1,6 +1,8 @@
 #pragma once
 // qrecover-recorder's command line. Every value is checked; an error names the option, the value
-// and the allowed range, as qrecoverd's configuration errors do.
+// and the allowed range, as qrecoverd's configuration errors do. Hand-written, not on CLI11 as the
+// other tools are (tools/cli): it reports every bad value at once, in that format, where CLI11
+// stops at the first.
 #include <cstdint>
 #include <string>
 #include <vector>
