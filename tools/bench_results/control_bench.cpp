@@ -126,14 +126,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
                                    kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   const std::string& file = options.file;
   const bool record = options.record;
   const int runs = options.runs;
@@ -182,4 +175,11 @@ int main(int argc, char** argv) {
     return EXIT_FAILURE;
   }
   return EXIT_SUCCESS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

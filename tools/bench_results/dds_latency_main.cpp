@@ -54,13 +54,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
                                    kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   const double duration_s = options.duration_s;
   const unsigned domain = options.domain;
   const std::string& interface = options.interface;
@@ -125,4 +119,10 @@ int main(int argc, char** argv) {
   std::printf("dds delivery: %zu samples, min median p99 p99.9 max us: %.1f %.1f %.1f %.1f %.1f\n",
               count, p.min / 1e3, p.median / 1e3, p.p99 / 1e3, p.p999 / 1e3, p.max / 1e3);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

@@ -159,15 +159,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
   return qrecover::cli::stopStatus(parsed, "qrecover-estimator-bench", kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // Line-buffered even into a pipe, so figures and warnings stay in order.
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   const std::vector<RawSample> raw = makeRawTable();
   const std::vector<ImuSample> body = makeBodyTable(raw);
   const qrecover::bench::OtherWorkMeter otherWork;
@@ -207,4 +199,12 @@ int main(int argc, char** argv) {
     return EXIT_FAILURE;
   }
   return EXIT_SUCCESS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Line-buffered even into a pipe, so figures and warnings stay in order.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

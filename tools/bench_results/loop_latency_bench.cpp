@@ -145,14 +145,7 @@ void recordAll(const Options& options, const LoopBenchReport& report) {
               results.context().gitRevision.c_str());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   const LoopBenchReport report = qrecover::bench::runLoopBench(options.bench);
   if (!report.realtime_note.empty()) {
     std::fprintf(stderr, "qrecover-loop-bench: %s\n", report.realtime_note.c_str());
@@ -224,4 +217,11 @@ int main(int argc, char** argv) {
     return EXIT_FAILURE;
   }
   return EXIT_SUCCESS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

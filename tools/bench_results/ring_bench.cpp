@@ -225,15 +225,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
   return qrecover::cli::stopStatus(parsed, "qrecover-ring-bench", kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // Line-buffered even into a pipe, so figures and warnings stay in order.
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   const auto cpus = twoCpus();
   const qrecover::bench::OtherWorkMeter otherWork;
   const auto runStart = Clock::now();
@@ -274,4 +266,12 @@ int main(int argc, char** argv) {
     return EXIT_FAILURE;
   }
   return EXIT_SUCCESS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Line-buffered even into a pipe, so figures and warnings stay in order.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

@@ -29,6 +29,16 @@ struct Parsed {
 [[nodiscard]] std::optional<int> stopStatus(const Parsed& parsed, const char* tool,
                                             const std::string& usage);
 
+/// A tool's main after its own set-up: `run(options)`, unless `parse(argc, argv, options)` says
+/// to stop (help, a refused command line) with the exit status it returns.
+template <class Options, class Run>
+int parseThenRun(int argc, char** argv, std::optional<int> (*parse)(int, char**, Options&),
+                 Run run) {
+  Options options;
+  const std::optional<int> status = parse(argc, argv, options);
+  return status ? *status : run(options);
+}
+
 /// Refuses text that is not a finite number in [lo, hi], saying so ("61 is not a number in
 /// [0, 60]"); CLI11 puts the option's name in front.
 [[nodiscard]] CLI::Validator within(double lo, double hi);

@@ -234,14 +234,7 @@ void record(const Options& options, const EnvelopeSummary& summary, double wall_
               results.context().gitRevision.c_str());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   const bool terminal = isatty(STDERR_FILENO) != 0;
   std::size_t next_report = 0;
   options.sweep.progress = [&next_report, terminal](std::size_t done, std::size_t total) {
@@ -286,4 +279,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "qrecover-montecarlo: %s\n", error.what());
     return EXIT_FAILURE;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

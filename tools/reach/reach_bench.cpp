@@ -119,14 +119,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
                                    kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::setvbuf(stdout, nullptr, _IOLBF, 0);
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(Options& options) {
   std::printf("%zu thread(s), float, WENO5 + TVD RK3, CFL 0.75, global Lax-Friedrichs\n",
               options.threads);
   std::vector<Figures> figures;
@@ -165,4 +158,11 @@ int main(int argc, char** argv) {
     return EXIT_FAILURE;
   }
   return EXIT_SUCCESS;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

@@ -42,13 +42,7 @@ std::optional<int> parseCommandLine(int argc, char** argv, ReplayOptions& option
   return qrecover::cli::stopStatus(parsed, "qrecover-replay", kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  ReplayOptions options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(ReplayOptions& options) {
   qrecover::config::Config config = qrecover::config::defaults();
   const std::string& config_path = options.config_path;
   if (options.config_given) {
@@ -82,4 +76,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   return result.identical() ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

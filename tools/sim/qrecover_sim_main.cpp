@@ -72,13 +72,7 @@ File openForWriting(const std::string& path) {
   return file;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  SimOptions options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
+int run(SimOptions& options) {
   qrecover::sim::ExperimentSpec spec;
   spec.config = qrecover::config::defaults();
   spec.after_s = options.after_s;
@@ -160,4 +154,10 @@ int main(int argc, char** argv) {
       r.recovered ? "yes" : "no", r.peak_tilt_deg, r.peak_rate_deg_s, r.altitude_lost_m,
       r.crashed ? "yes" : "no", r.wall_contacts);
   return r.recovered ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }

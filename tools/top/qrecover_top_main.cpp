@@ -134,14 +134,7 @@ int runLive(qrecover::top::TopSubscriber& subscriber, DashboardSnapshot& snapsho
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options options;
-  if (const std::optional<int> status = parseCommandLine(argc, argv, options)) {
-    return *status;
-  }
-
+int run(Options& options) {
   qrecover::config::Config config = qrecover::config::defaults();
   std::string config_path = options.config_path;
   if (config_path.empty() && std::filesystem::exists(kDefaultConfig)) {
@@ -190,4 +183,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   return runLive(subscriber, snapshot, terminal);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return qrecover::cli::parseThenRun(argc, argv, parseCommandLine, run);
 }
