@@ -5,6 +5,8 @@
 #include <functional>
 #include <type_traits>
 
+#include "daemon/core/CycleFields.hpp"
+
 namespace qrecover::daemon {
 namespace {
 
@@ -96,210 +98,95 @@ Column named(std::string name, F field, int count) {
           }};
 }
 
+// The enumerations written by name, and how many names each has (0: by number only).
+template <class E>
+constexpr int enumCount() {
+  if constexpr (std::is_same_v<E, VehicleState>) {
+    return static_cast<int>(VehicleState::kKilled) + 1;
+  } else if constexpr (std::is_same_v<E, ImuStatus>) {
+    return static_cast<int>(ImuStatus::kLost) + 1;
+  } else if constexpr (std::is_same_v<E, control::FlightMode>) {
+    return static_cast<int>(control::FlightMode::kRecovery) + 1;
+  } else {
+    return 0;
+  }
+}
+
+// The column of one value (reached through `field`) in the format the table gives it.
+template <class T, class F>
+Column columnOf(std::string name, F field, fields::CsvFormat format) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return real(std::move(name), field,
+                format.kind == fields::CsvKind::kFixed ? format.decimals : -1);
+  } else if constexpr (std::is_enum_v<T>) {
+    if constexpr (enumCount<T>() > 0) {
+      if (format.kind == fields::CsvKind::kName) {
+        return named<T>(std::move(name), field, enumCount<T>());
+      }
+    }
+    return integer(std::move(name), field);
+  } else {
+    return integer(std::move(name), field);
+  }
+}
+
+template <class T>
+struct ArrayTraits {
+  static constexpr std::size_t kSize = 0;  // a value, not an array
+  using Element = T;
+};
+template <class T, std::size_t N>
+struct ArrayTraits<std::array<T, N>> {
+  static constexpr std::size_t kSize = N;
+  using Element = T;
+};
+
+// The columns of a value or of each element of an array, `reach` giving the member in a record.
+template <class T, class Reach>
+void addColumns(std::vector<Column>& c, const std::string& name, const char* labels,
+                const char* suffix, fields::CsvFormat format, Reach reach) {
+  using Traits = ArrayTraits<T>;
+  if constexpr (Traits::kSize == 0) {
+    c.push_back(columnOf<T>(name + suffix, reach, format));
+  } else {
+    for (std::size_t i = 0; i < Traits::kSize; ++i) {
+      c.push_back(columnOf<typename Traits::Element>(
+          name + fields::elementLabel(labels, i) + suffix,
+          [ reach, i ](auto& r) -> auto& { return reach(r)[i]; }, format));
+    }
+  }
+}
+
+// Builds the columns from the field table, in its order.
+struct ColumnBuilder {
+  std::vector<Column>& c;
+
+  template <class T>
+  void field(T CycleRecord::*member, const fields::FieldSpec& spec) {
+    addColumns<T>(
+        c, spec.csv_prefix, spec.labels, spec.csv_suffix,
+        spec.csv, [member](auto& r) -> auto& { return r.*member; });
+  }
+
+  template <class A, class Sub>
+  void nested(A CycleRecord::*member, const fields::NestedSpec& spec, Sub sub) {
+    for (std::size_t k = 0; k < ArrayTraits<A>::kSize; ++k) {
+      const std::string prefix = spec.csv_prefix + fields::elementLabel(spec.labels, k) + "_";
+      sub([&](auto element_member, const fields::SubFieldSpec& row) {
+        using T =
+            std::remove_cvref_t<decltype(std::declval<typename A::value_type&>().*element_member)>;
+        addColumns<T>(
+            c, prefix + row.csv_name, row.labels, "", row.csv,
+            [ member, k,
+              element_member ](auto& r) -> auto& { return (r.*member)[k].*element_member; });
+      });
+    }
+  }
+};
+
 std::vector<Column> makeColumns() {
   std::vector<Column> c;
-  const auto axis = [](int i) { return std::string(1, "xyz"[i]); };
-  // The original 38 columns, in their order and formats (qrecover-plot reads them by name).
-  c.push_back(integer(
-      "time_ns", [](auto& r) -> auto& { return r.time_ns; }));
-  c.push_back(integer(
-      "cycle", [](auto& r) -> auto& { return r.cycle; }));
-  c.push_back(named<VehicleState>(
-      "state", [](auto& r) -> auto& { return r.state; }, 4));
-  c.push_back(named<ImuStatus>(
-      "imu_status", [](auto& r) -> auto& { return r.imu_status; }, 4));
-  c.push_back(integer(
-      "imu_samples", [](auto& r) -> auto& { return r.imu_samples; }));
-  c.push_back(integer(
-      "imu_sample_time_ns", [](auto& r) -> auto& { return r.imu_sample_time_ns; }));
-  c.push_back(integer(
-      "imu_samples_total", [](auto& r) -> auto& { return r.imu_samples_total; }));
-  c.push_back(integer(
-      "imu_fifo_overflows", [](auto& r) -> auto& { return r.imu_fifo_overflows; }));
-  c.push_back(integer(
-      "imu_samples_lost", [](auto& r) -> auto& { return r.imu_samples_lost; }));
-  c.push_back(integer(
-      "imu_errors", [](auto& r) -> auto& { return r.imu_errors; }));
-  for (int i = 0; i < 4; ++i) {
-    c.push_back(real(
-        std::string("q") + "wxyz"[i],
-        [i](auto& r) -> auto& { return r.attitude_wxyz[static_cast<std::size_t>(i)]; }, 7));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "rate_" + axis(i),
-        [i](auto& r) -> auto& { return r.rate_rad_s[static_cast<std::size_t>(i)]; }, 6));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        std::string("accel_") + "ned"[i],
-        [i](auto& r) -> auto& { return r.accel_world_m_s2[static_cast<std::size_t>(i)]; }, 5));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "bias_" + axis(i),
-        [i](auto& r) -> auto& { return r.gyro_bias_rad_s[static_cast<std::size_t>(i)]; }, 6));
-  }
-  for (int m = 0; m < 4; ++m) {
-    c.push_back(integer(
-        "cmd" + std::to_string(m + 1), [m](auto& r) -> auto& {
-          return r.command[static_cast<std::size_t>(m)];
-        }));
-  }
-  for (int m = 0; m < 4; ++m) {
-    c.push_back(integer(
-        "rpm" + std::to_string(m + 1), [m](auto& r) -> auto& {
-          return r.esc_rpm[static_cast<std::size_t>(m)];
-        }));
-  }
-  c.push_back(integer(
-      "late_wakeups", [](auto& r) -> auto& { return r.late_wakeups; }));
-  c.push_back(integer(
-      "missed_periods", [](auto& r) -> auto& { return r.missed_periods; }));
-  c.push_back(named<control::FlightMode>(
-      "mode", [](auto& r) -> auto& { return r.mode; }, 4));
-  c.push_back(integer(
-      "collision_active", [](auto& r) -> auto& { return r.collision_active; }));
-  c.push_back(real(
-      "horizontal_residual_m_s2", [](auto& r) -> auto& { return r.horizontal_residual_m_s2; }, 3));
-  c.push_back(real(
-      "collective_setpoint_n", [](auto& r) -> auto& { return r.collective_setpoint_n; }, 3));
-  c.push_back(real(
-      "battery_v", [](auto& r) -> auto& { return r.battery_voltage_v; }, 3));
-
-  // Added with qrecover-replay: the rest of the record, floats exact.
-  c.push_back(integer(
-      "esc_stale_mask", [](auto& r) -> auto& { return r.esc_stale_mask; }));
-  c.push_back(integer(
-      "esc_error_mask", [](auto& r) -> auto& { return r.esc_error_mask; }));
-  c.push_back(integer(
-      "setpoint_from_stream", [](auto& r) -> auto& { return r.setpoint_from_stream; }));
-  for (int i = 0; i < 4; ++i) {
-    c.push_back(real(
-        std::string("setpoint_q") + "wxyz"[i], [i](auto& r) -> auto& {
-          return r.setpoint_attitude_wxyz[static_cast<std::size_t>(i)];
-        }));
-  }
-  c.push_back(real(
-      "setpoint_thrust", [](auto& r) -> auto& { return r.setpoint_collective_thrust; }));
-  c.push_back(integer(
-      "can_tx_dropped", [](auto& r) -> auto& { return r.can_tx_dropped; }));
-  c.push_back(integer(
-      "collision_strong", [](auto& r) -> auto& { return r.collision_strong; }));
-  c.push_back(real(
-      "collision_peak_m_s2", [](auto& r) -> auto& { return r.collision_peak_m_s2; }));
-  c.push_back(real(
-      "collision_delta_v_m_s", [](auto& r) -> auto& { return r.collision_delta_v_m_s; }));
-  c.push_back(real(
-      "guard_value", [](auto& r) -> auto& { return r.guard_value; }));
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "rate_sp_" + axis(i), [i](auto& r) -> auto& {
-          return r.rate_setpoint_rad_s[static_cast<std::size_t>(i)];
-        }));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "torque_sp_" + axis(i), [i](auto& r) -> auto& {
-          return r.torque_setpoint_n_m[static_cast<std::size_t>(i)];
-        }));
-  }
-  c.push_back(integer(
-      "allocation_saturated", [](auto& r) -> auto& { return r.allocation_saturated; }));
-  // Exact twins of the rounded original columns (replay compares these).
-  for (int i = 0; i < 4; ++i) {
-    c.push_back(real(
-        std::string("q") + "wxyz"[i] + "_f", [i](auto& r) -> auto& {
-          return r.attitude_wxyz[static_cast<std::size_t>(i)];
-        }));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "rate_" + axis(i) + "_f", [i](auto& r) -> auto& {
-          return r.rate_rad_s[static_cast<std::size_t>(i)];
-        }));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        std::string("accel_") + "ned"[i] + "_f", [i](auto& r) -> auto& {
-          return r.accel_world_m_s2[static_cast<std::size_t>(i)];
-        }));
-  }
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "bias_" + axis(i) + "_f", [i](auto& r) -> auto& {
-          return r.gyro_bias_rad_s[static_cast<std::size_t>(i)];
-        }));
-  }
-  c.push_back(real(
-      "horizontal_residual_f", [](auto& r) -> auto& { return r.horizontal_residual_m_s2; }));
-  c.push_back(real(
-      "collective_setpoint_f", [](auto& r) -> auto& { return r.collective_setpoint_n; }));
-  c.push_back(real(
-      "battery_v_f", [](auto& r) -> auto& { return r.battery_voltage_v; }));
-  c.push_back(real(
-      "hover_thrust_ratio_f", [](auto& r) -> auto& { return r.hover_thrust_ratio; }));
-  for (int i = 0; i < 3; ++i) {
-    c.push_back(real(
-        "rate_integral_" + axis(i) + "_f", [i](auto& r) -> auto& {
-          return r.rate_integral_n_m[static_cast<std::size_t>(i)];
-        }));
-  }
-
-  // The cycle's inputs.
-  c.push_back(integer(
-      "imu_driver_running", [](auto& r) -> auto& { return r.imu_driver_running; }));
-  for (int s = 0; s < static_cast<int>(kRecordedImuSamples); ++s) {
-    const std::string p = "raw" + std::to_string(s) + "_";
-    const auto k = static_cast<std::size_t>(s);
-    c.push_back(integer(
-        p + "dt_ns", [k](auto& r) -> auto& { return r.imu_raw[k].time_offset_ns; }));
-    for (int i = 0; i < 3; ++i) {
-      const auto a = static_cast<std::size_t>(i);
-      c.push_back(integer(
-          p + "a" + axis(i), [ k, a ](auto& r) -> auto& { return r.imu_raw[k].accel[a]; }));
-    }
-    for (int i = 0; i < 3; ++i) {
-      const auto a = static_cast<std::size_t>(i);
-      c.push_back(integer(
-          p + "g" + axis(i), [ k, a ](auto& r) -> auto& { return r.imu_raw[k].gyro[a]; }));
-    }
-  }
-  c.push_back(integer(
-      "commands_taken", [](auto& r) -> auto& { return r.commands_taken; }));
-  for (int n = 0; n < static_cast<int>(kRecordedCommands); ++n) {
-    const std::string p = "command" + std::to_string(n) + "_";
-    const auto k = static_cast<std::size_t>(n);
-    c.push_back(integer(
-        p + "kind", [k](auto& r) -> auto& { return r.commands[k].kind; }));
-    c.push_back(integer(
-        p + "request_id", [k](auto& r) -> auto& { return r.commands[k].request_id; }));
-    for (int i = 0; i < 4; ++i) {
-      const auto a = static_cast<std::size_t>(i);
-      c.push_back(real(
-          p + "q" + "wxyz"[i],
-          [ k, a ](auto& r) -> auto& { return r.commands[k].attitude_wxyz[a]; }));
-    }
-    c.push_back(real(
-        p + "thrust", [k](auto& r) -> auto& { return r.commands[k].collective_thrust; }));
-  }
-  for (int m = 0; m < 4; ++m) {
-    const std::string p = "esc" + std::to_string(m + 1) + "_";
-    const auto k = static_cast<std::size_t>(m);
-    c.push_back(integer(
-        p + "status_dt_ns", [k](auto& r) -> auto& { return r.esc[k].status_offset_ns; }));
-    c.push_back(real(
-        p + "voltage_v", [k](auto& r) -> auto& { return r.esc[k].voltage_v; }));
-    c.push_back(integer(
-        p + "errors", [k](auto& r) -> auto& { return r.esc[k].error_count; }));
-    c.push_back(integer(
-        p + "reboots", [k](auto& r) -> auto& { return r.esc[k].reboots; }));
-  }
-  c.push_back(integer(
-      "foreign_raw_commands", [](auto& r) -> auto& { return r.foreign_raw_commands; }));
-  c.push_back(integer(
-      "foreign_raw_command_dt_ns",
-      [](auto& r) -> auto& { return r.foreign_raw_command_offset_ns; }));
+  fields::forEachCycleField(ColumnBuilder{c});
   return c;
 }
 

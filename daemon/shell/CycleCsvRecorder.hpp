@@ -2,9 +2,10 @@
 // `qrecoverd --record FILE` and qrecover-recorder: every CycleRecord as one CSV line, written by
 // the telemetry thread (never the loop) or the recorder's process. What the hardware-in-the-loop
 // tests compare with the emulator's ground truth, what qrecover-plot draws and what
-// qrecover-replay feeds back through the loop core. Columns: see kCycleCsvHeader; the first 38
-// are the original set (names and formats unchanged), then the exact outputs and the cycle's
-// inputs (raw IMU samples, commands, ESC feedback) at full precision (docs/TELEMETRY.md).
+// qrecover-replay feeds back through the loop core. Columns: the field table's
+// (daemon/core/CycleFields.hpp), in its order: the original 38 (names and formats unchanged),
+// then the exact outputs and the cycle's inputs (raw IMU samples, commands, ESC feedback) at full
+// precision (docs/TELEMETRY.md).
 // Events have their own line format (kEventCsvHeader), for the recorder's events file.
 #include <cstdio>
 #include <string>
