@@ -7,7 +7,7 @@ qrecover_target_defaults(telemetry_listener)
 target_link_libraries(telemetry_listener PRIVATE qrecover_msgs)
 
 qrecover_add_gtest(telemetry_test
-  SOURCES cycle_formats_test.cpp dds_publisher_test.cpp dds_start_test.cpp
+  SOURCES cycle_fields_test.cpp cycle_formats_test.cpp dds_publisher_test.cpp dds_start_test.cpp
           dds_telemetry_test.cpp loop_health_test.cpp
   LIBS qrecover_telemetry qrecover_shell
   LABELS unit)
