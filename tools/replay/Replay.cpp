@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "can/esc/EscLinkFromConfig.hpp"
+#include "daemon/core/CycleFields.hpp"
 #include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/rt/SpscRing.hpp"
@@ -18,9 +19,7 @@ namespace {
 using daemon::CycleRecord;
 
 // One compared output: how to read it, and its tolerance |a - b| <= abs + rel max(|a|, |b|)
-// (zero for integers, flags and modes). The recorded floats are float32 casts of the core's
-// doubles: a replay on the machine type that flew reproduces them bit for bit; the tolerances
-// leave room for a few ulps from another compiler or CPU (fused multiply-add on arm64).
+// (zero for integers, flags and modes; the table's Compare column says why these values).
 struct ComparedField {
   std::string name;
   std::function<double(const CycleRecord&)> value;
@@ -28,75 +27,39 @@ struct ComparedField {
   double rel_tolerance = 0.0;
 };
 
+// The compared fields of the field table (daemon/core/CycleFields.hpp), in its order; an array
+// compared element by element under its CSV column names.
+struct ComparedFieldCollector {
+  std::vector<ComparedField>& f;
+
+  template <class T>
+  void field(T CycleRecord::*member, const daemon::fields::FieldSpec& spec) {
+    if (!spec.compare.compared) {
+      return;
+    }
+    const auto add = [&](std::string name, std::function<double(const CycleRecord&)> value) {
+      f.push_back({std::move(name), std::move(value), spec.compare.abs, spec.compare.rel});
+    };
+    if constexpr (requires(T t) { t.size(); }) {
+      for (std::size_t i = 0; i < T{}.size(); ++i) {
+        add(spec.csv_prefix + daemon::fields::elementLabel(spec.labels, i) + spec.csv_suffix,
+            [member, i](const CycleRecord& r) { return static_cast<double>((r.*member)[i]); });
+      }
+    } else {
+      add(std::string(spec.csv_prefix) + spec.csv_suffix,
+          [member](const CycleRecord& r) { return static_cast<double>(r.*member); });
+    }
+  }
+
+  // The arrays of structs are the cycle's inputs: fed to the core, never compared.
+  template <class A, class Sub>
+  void nested(A CycleRecord::* /*member*/, const daemon::fields::NestedSpec& /*spec*/,
+              Sub /*sub*/) {}
+};
+
 std::vector<ComparedField> comparedFields() {
   std::vector<ComparedField> f;
-  constexpr double kRel = 1e-5;
-  const auto exact = [&f](std::string name, std::function<double(const CycleRecord&)> value) {
-    f.push_back({std::move(name), std::move(value), 0.0, 0.0});
-  };
-  const auto real = [&f](std::string name, std::function<double(const CycleRecord&)> value,
-                         double abs) {
-    f.push_back({std::move(name), std::move(value), abs, kRel});
-  };
-  exact("state", [](const CycleRecord& r) { return static_cast<double>(r.state); });
-  exact("mode", [](const CycleRecord& r) { return static_cast<double>(r.mode); });
-  exact("imu_status", [](const CycleRecord& r) { return static_cast<double>(r.imu_status); });
-  for (std::size_t i = 0; i < 4; ++i) {
-    real(
-        std::string("q") + "wxyz"[i],
-        [i](const CycleRecord& r) { return double{r.attitude_wxyz[i]}; }, 1e-6);
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    real(
-        std::string("rate_") + "xyz"[i],
-        [i](const CycleRecord& r) { return double{r.rate_rad_s[i]}; }, 1e-5);
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    real(
-        std::string("accel_") + "ned"[i],
-        [i](const CycleRecord& r) { return double{r.accel_world_m_s2[i]}; }, 1e-4);
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    real(
-        std::string("bias_") + "xyz"[i],
-        [i](const CycleRecord& r) { return double{r.gyro_bias_rad_s[i]}; }, 1e-6);
-  }
-  real(
-      "horizontal_residual_m_s2",
-      [](const CycleRecord& r) { return double{r.horizontal_residual_m_s2}; }, 1e-4);
-  exact("collision_active", [](const CycleRecord& r) { return r.collision_active ? 1.0 : 0.0; });
-  exact("collision_strong", [](const CycleRecord& r) { return r.collision_strong ? 1.0 : 0.0; });
-  real(
-      "collision_peak_m_s2", [](const CycleRecord& r) { return double{r.collision_peak_m_s2}; },
-      1e-4);
-  real(
-      "collision_delta_v_m_s", [](const CycleRecord& r) { return double{r.collision_delta_v_m_s}; },
-      1e-5);
-  real(
-      "guard_value", [](const CycleRecord& r) { return double{r.guard_value}; }, 1e-5);
-  for (std::size_t i = 0; i < 3; ++i) {
-    real(
-        std::string("rate_sp_") + "xyz"[i],
-        [i](const CycleRecord& r) { return double{r.rate_setpoint_rad_s[i]}; }, 1e-5);
-  }
-  for (std::size_t i = 0; i < 3; ++i) {
-    real(
-        std::string("torque_sp_") + "xyz"[i],
-        [i](const CycleRecord& r) { return double{r.torque_setpoint_n_m[i]}; }, 1e-7);
-  }
-  real(
-      "collective_setpoint_n", [](const CycleRecord& r) { return double{r.collective_setpoint_n}; },
-      1e-5);
-  exact("allocation_saturated",
-        [](const CycleRecord& r) { return r.allocation_saturated ? 1.0 : 0.0; });
-  for (std::size_t m = 0; m < 4; ++m) {
-    exact("cmd" + std::to_string(m + 1),
-          [m](const CycleRecord& r) { return static_cast<double>(r.command[m]); });
-  }
-  exact("esc_stale_mask",
-        [](const CycleRecord& r) { return static_cast<double>(r.esc_stale_mask); });
-  exact("setpoint_from_stream",
-        [](const CycleRecord& r) { return r.setpoint_from_stream ? 1.0 : 0.0; });
+  daemon::fields::forEachCycleField(ComparedFieldCollector{f});
   return f;
 }
 

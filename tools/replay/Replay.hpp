@@ -1,8 +1,8 @@
 #pragma once
 // qrecover-replay's engine: a recording's cycles, one by one, through the daemon's LoopCore over
 // replay ports (ReplayPorts.hpp), each replayed cycle compared with the recorded one field by
-// field (kComparedFields: the core's outputs, within tolerances of a few float32 ulps; integers,
-// flags and modes exactly).
+// field (the fields the table daemon/core/CycleFields.hpp marks compared: the core's outputs,
+// within tolerances of a few float32 ulps; integers, flags and modes exactly).
 #include <cstdint>
 #include <string>
 #include <vector>
