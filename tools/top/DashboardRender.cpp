@@ -13,19 +13,14 @@ namespace {
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr double kFullCommand = 8191.0;  // DroneCAN RawCommand's full scale
 
-const char* vehicleStateName(unsigned state) {
-  static const char* const kNames[] = {"DISARMED", "ARMED", "FAILSAFE", "KILLED"};
-  return state < 4 ? kNames[state] : "?";
+// The names the cycle CSV writes (daemon/core/Records.hpp, control/FlightModeTypes.hpp); "?" for
+// a value no enumerator has.
+const char* vehicleStateName(std::uint8_t state) {
+  return daemon::toString(static_cast<daemon::VehicleState>(state));
 }
 
-const char* modeName(unsigned mode) {
-  static const char* const kNames[] = {"NORMAL", "COLLISION", "IDLING", "RECOVERY"};
-  return mode < 4 ? kNames[mode] : "?";
-}
-
-const char* imuStatusName(unsigned status) {
-  static const char* const kNames[] = {"starting", "calibrating", "ready", "lost"};
-  return status < 4 ? kNames[status] : "?";
+const char* modeName(std::uint8_t mode) {
+  return control::toString(static_cast<control::FlightMode>(mode));
 }
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -89,15 +84,15 @@ std::string describeEvent(const telemetry::EventMsg& e) {
 }
 
 void addCycleLines(const DashboardSnapshot& s, int width, std::vector<std::string>& out) {
-  const telemetry::CycleMsg& c = *s.cycle;
+  // The sample as the loop's record (the field table's mapping), drawn by the record's names.
+  const daemon::CycleRecord c = telemetry::toCycleRecord(*s.cycle);
   const double age_s = secondsBetween(s.cycle_received_ns, s.now_ns);
   const std::string freshness = age_s > s.stale_after_s
                                     ? format("state_lite: no data for %.1f s", age_s)
                                     : format("%.2f s old", age_s);
-  out.push_back(format("vehicle %-8s mode %-9s imu %-11s cycle %llu  %s",
-                       vehicleStateName(c.vehicle_state), modeName(c.mode),
-                       imuStatusName(c.imu_status), static_cast<unsigned long long>(c.cycle),
-                       freshness.c_str()));
+  out.push_back(format("vehicle %-8s mode %-9s imu %-11s cycle %llu  %s", daemon::toString(c.state),
+                       control::toString(c.mode), daemon::toString(c.imu_status),
+                       static_cast<unsigned long long>(c.cycle), freshness.c_str()));
   const AttitudeDeg a = attitudeDeg(c.attitude_wxyz);
   out.push_back(
       format("attitude  roll %+7.1f deg  pitch %+7.1f deg  yaw %+7.1f deg  tilt %6.1f deg", a.roll,
@@ -115,10 +110,10 @@ void addCycleLines(const DashboardSnapshot& s, int width, std::vector<std::strin
   const int bar_width = std::max(4, (width - 46) / 2);
   out.emplace_back("motors    command (0..8191)        ESC speed [rpm]");
   for (std::size_t i = 0; i < 4; ++i) {
-    const double command = c.motor_command[i];
+    const double command = c.command[i];
     const double rpm = c.esc_rpm[i];
     out.push_back(format("  %zu  [%s] %5d  [%s] %6d %s", i + 1,
-                         bar(command / kFullCommand, bar_width).c_str(), int{c.motor_command[i]},
+                         bar(command / kFullCommand, bar_width).c_str(), int{c.command[i]},
                          bar(rpm / s.rpm_full_scale, bar_width).c_str(), int{c.esc_rpm[i]},
                          (c.esc_stale_mask & (1U << i)) != 0 ? "STALE" : ""));
   }
@@ -173,7 +168,7 @@ std::string bar(double fraction, int width) {
          std::string(static_cast<std::size_t>(cells - filled), '.');
 }
 
-AttitudeDeg attitudeDeg(const float (&wxyz)[4]) {
+AttitudeDeg attitudeDeg(const std::array<float, 4>& wxyz) {
   const Eigen::Quaterniond q(wxyz[0], wxyz[1], wxyz[2], wxyz[3]);
   const Eigen::Matrix3d r = q.normalized().toRotationMatrix();
   AttitudeDeg a;

@@ -2,6 +2,7 @@
 // qrecover-top's frame: a snapshot as lines of plain text, each at most `width` columns (no
 // escapes, no colour: it reads the same over ssh, in tmux and in a log). Pure: the terminal and
 // DDS are elsewhere (tools/top/Terminal, tools/top/TopSubscriber).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,6 @@ struct AttitudeDeg {
   double yaw = 0.0;
   double tilt = 0.0;
 };
-AttitudeDeg attitudeDeg(const float (&wxyz)[4]);
+AttitudeDeg attitudeDeg(const std::array<float, 4>& wxyz);
 
 }  // namespace qrecover::top
