@@ -124,6 +124,12 @@ class PlotBadInput(unittest.TestCase):
         self.assertEqual(status, 1)
         self.assertIn("in.csv: line 1: missing column(s) z_m", error)
 
+    def test_a_missing_record_column_is_named(self):
+        header = "time_ns,mode,qw,qx,qy,qz,rate_x,rate_y,rate_z,accel_n,accel_e,accel_d"
+        status, error = self.plot(f"{header}\n1000,NORMAL,1,0,0,0,0,0,0,0,0,0\n", "--record")
+        self.assertEqual(status, 1, error)
+        self.assertIn("in.csv: line 1: missing column horizontal_residual_m_s2", error)
+
     def test_a_cell_that_is_no_number_is_named_with_its_line_past_comments(self):
         header = ",".join(["time_ns", "mode", "qw", "qx", "qy", "qz", "rate_x", "rate_y",
                            "rate_z", "accel_n", "accel_e", "accel_d", "horizontal_residual_m_s2",
