@@ -53,6 +53,30 @@ std::vector<IdlMember> idlStruct(const std::string& idl, const std::string& name
   return members;
 }
 
+// "" when equal, else where the IDL's members first differ from the table's.
+std::string firstDifference(const std::vector<IdlMember>& idl,
+                            const std::vector<IdlMember>& table) {
+  for (std::size_t i = 0; i < std::max(idl.size(), table.size()); ++i) {
+    if (i >= idl.size() || i >= table.size() || !(idl[i] == table[i])) {
+      std::ostringstream text;
+      text << "member " << i << ": the IDL has ";
+      if (i < idl.size()) {
+        text << idl[i];
+      } else {
+        text << "nothing";
+      }
+      text << ", the table ";
+      if (i < table.size()) {
+        text << table[i];
+      } else {
+        text << "nothing";
+      }
+      return text.str();
+    }
+  }
+  return {};
+}
+
 template <class T>
 std::string idlType() {
   if constexpr (std::is_enum_v<T>) {
@@ -204,7 +228,7 @@ TEST(CycleFields, TheIdlsCycleHasTheTablesMembersInItsOrder) {
   for (const auto& [index, member] : collected().cycle) {
     expected.push_back(member);
   }
-  EXPECT_EQ(idlStruct(idl, "Cycle_"), expected);
+  EXPECT_EQ(firstDifference(idlStruct(idl, "Cycle_"), expected), "");
 }
 
 TEST(CycleFields, TheIdlsElementStructsHaveTheSubTablesMembers) {
@@ -212,7 +236,7 @@ TEST(CycleFields, TheIdlsElementStructsHaveTheSubTablesMembers) {
   const Collector c = collected();
   ASSERT_EQ(c.elements.size(), 3U);
   for (const auto& [type, members] : c.elements) {
-    EXPECT_EQ(idlStruct(idl, type), members) << type;
+    EXPECT_EQ(firstDifference(idlStruct(idl, type), members), "") << type;
   }
 }
 

@@ -1,9 +1,12 @@
 // The cycle record's two wire formats, pinned: the CSV (header and a line) and the DDS Cycle_
 // sample of one record whose every byte is set. The digests were taken from the hand-written
-// writers before the field table (daemon/core/CycleFields.hpp) replaced them; a change of either
-// format shows here first, and must say why in this file.
+// writers before the field table (daemon/core/CycleFields.hpp) replaced them, over what they
+// wrote: the first 238 columns, Cycle_ up to foreign_raw_command_offset_ns. Both formats only
+// grow at the end (a new row of the table), so a new field leaves these alone; a change of what
+// was there shows here first, and must say why in this file.
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -48,22 +51,39 @@ daemon::CycleRecord everyByteSet() {
   return r;
 }
 
+constexpr std::size_t kPinnedColumns = 238;
+constexpr std::size_t kPinnedBytes = offsetof(CycleMsg, foreign_raw_command_offset_ns) + 4;
+
+// The first `cells` comma-separated cells of `line`.
+std::string firstCells(std::string_view line, std::size_t cells) {
+  std::size_t end = std::string_view::npos;
+  for (std::size_t i = 0, from = 0; i < cells; ++i, from = end + 1) {
+    end = line.find(',', from);
+    if (end == std::string_view::npos) {
+      break;
+    }
+  }
+  return std::string(line.substr(0, end));
+}
+
 std::string messageBytes(const daemon::CycleRecord& r) {
   CycleMsg msg;
   std::memset(&msg, 0, sizeof msg);  // the padding too
   toCycleMsg(r, msg);
-  return {reinterpret_cast<const char*>(&msg), sizeof msg};
+  return {reinterpret_cast<const char*>(&msg), kPinnedBytes};
 }
 
 TEST(CycleFormats, TheCsvIsByteForByteAsBefore) {
   const daemon::CycleRecord r = everyByteSet();
-  EXPECT_EQ(fnv1a64(daemon::kCycleCsvHeader), 0x5f52b528b2931586ULL) << daemon::kCycleCsvHeader;
-  EXPECT_EQ(fnv1a64(daemon::cycleCsvLine(r)), 0xee6f70ab2e554b62ULL) << daemon::cycleCsvLine(r);
+  const std::string header = firstCells(daemon::kCycleCsvHeader, kPinnedColumns);
+  const std::string line = firstCells(daemon::cycleCsvLine(r), kPinnedColumns);
+  EXPECT_EQ(fnv1a64(header), 0x5f52b528b2931586ULL) << header;
+  EXPECT_EQ(fnv1a64(line), 0xee6f70ab2e554b62ULL) << line;
 }
 
 TEST(CycleFormats, TheDdsSampleIsByteForByteAsBefore) {
   const daemon::CycleRecord r = everyByteSet();
-  EXPECT_EQ(fnv1a64(messageBytes(r)), 0x387938951726321fULL);
+  EXPECT_EQ(fnv1a64(messageBytes(r)), 0x44c065c604971bafULL);
   CycleMsg msg{};
   toCycleMsg(r, msg);
   EXPECT_EQ(daemon::cycleCsvLine(toCycleRecord(msg)), daemon::cycleCsvLine(r));
