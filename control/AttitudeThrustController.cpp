@@ -22,14 +22,17 @@ RateControllerParams rateParams(const AttitudeThrustConfig& config,
   return params;
 }
 
-/// The integral as shipped (docs/VEHICLE.md): learnt in NORMAL and held through RECOVERY, whose
-/// large errors are the tumble's transient and whose wall contact is no property of the vehicle.
+/// The integral as shipped (docs/VEHICLE.md §10): learnt in both profiles, and only within the
+/// tilt-error gate, so a tumble's large errors do not reach it. RECOVERY learns too, once the
+/// loop core lets it (after the righting's transient): a vehicle
+/// whose imbalance NORMAL had no time to learn (a hit soon after take-off, a propeller chipped in
+/// the hit) otherwise levels only to the tilt the imbalance leaves, outside the target set, and
+/// never gets back to NORMAL to learn it there.
 void setShippedIntegral(AttitudeThrustConfig& config) {
   for (ControlProfileParams* profile : {&config.normal, &config.recovery}) {
     profile->rate_integral_gain_1_s2 = kShippedRateIntegralGain_1_s2;
+    profile->rate_integral_learns = true;
   }
-  config.normal.rate_integral_learns = true;
-  config.recovery.rate_integral_learns = false;
 }
 
 MotorModelParams motorParams(const ControlAirframe& airframe) {
@@ -119,7 +122,7 @@ ControlOutput AttitudeThrustController::step(const ControlInput& input) {
   out.rate_setpoint_rad_s = attitude_.update(input.q_world_from_body);
   out.attitude = attitude_.lastTerms();
 
-  rate_.setIntegrating(p.rate_integral_learns &&
+  rate_.setIntegrating(p.rate_integral_learns && input.integral_may_learn &&
                        out.attitude.tilt_rad <= p.rate_integral_max_tilt_error_rad);
   out.rate = rate_.update(out.rate_setpoint_rad_s, input.rate_rad_s, input.dt_s, last_saturation_);
   out.torque_setpoint_n_m = out.rate.torque_n_m;

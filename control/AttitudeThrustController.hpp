@@ -89,6 +89,10 @@ struct ControlInput {
   double battery_voltage_v = 16.0;  ///< measured [V] (out of range: MotorModel fallback)
   double dt_s = 0.001;              ///< since the previous step [s], [0, 0.1]
   ControlProfile profile = ControlProfile::kNormal;
+  /// The caller's veto on learning the rate integral this step (the profile's rule and the tilt
+  /// gate apply as well): the loop core keeps RECOVERY's first moments, the righting's transient,
+  /// out of it.
+  bool integral_may_learn = true;
 };
 
 struct ControlOutput {

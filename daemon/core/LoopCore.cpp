@@ -24,6 +24,10 @@ constexpr double kDescentArrestMaxS = 3.0;
 // heavier vehicle's sag after a release) and the arrest stops the whole fall; the leak bounds the
 // accelerometer bias's share to bias x 1 s, as a steady climb or descent is the stream's business.
 constexpr double kNormalSpeedLeakS = 1.0;
+// RECOVERY learns the rate integral only after this long [s] (the flip's 0.3 s bound): before it
+// the errors are the righting's transient; a recovery still short of the target set after it is
+// held off by a steady torque (a weak motor NORMAL had no time to learn, a chipped propeller).
+constexpr double kRecoveryLearnsAfterS = 0.3;
 // The hover thrust learns only within this tilt error of the setpoint [rad] (15 deg).
 constexpr double kHoverLearnMaxTiltErrorRad = 15.0 * 3.14159265358979323846 / 180.0;
 // ... and, after a manoeuvre beyond that, once the vertical speed integrated since is below this
@@ -454,7 +458,8 @@ void LoopCore::allMotors(std::int16_t command) noexcept {
 }
 
 void LoopCore::runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
-                             control::ControlProfile profile, std::int64_t now_ns) noexcept {
+                             control::ControlProfile profile, std::int64_t now_ns,
+                             bool integral_may_learn) noexcept {
   const ImuView& imu = imu_.view();
   const double dt_s =
       controlling_ && last_control_ns_ > 0
@@ -466,7 +471,8 @@ void LoopCore::runController(const Eigen::Quaterniond& q_setpoint, double collec
                                .collective_thrust_n = collective_n,
                                .battery_voltage_v = battery_voltage_v_,
                                .dt_s = dt_s,
-                               .profile = profile});
+                               .profile = profile,
+                               .integral_may_learn = integral_may_learn});
   motor_command_ = control_.raw_command;
   controlling_ = true;
   last_control_ns_ = now_ns;
@@ -573,7 +579,8 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
         runController(
             recovery_setpoint_,
             hover_thrust_.hoverThrustN() * (modes_.thrustWasCut() ? descentArrestFactor() : 1.0),
-            control::ControlProfile::kRecovery, now_ns);
+            control::ControlProfile::kRecovery, now_ns,
+            static_cast<double>(now_ns - modes_.enteredNs()) * 1e-9 >= kRecoveryLearnsAfterS);
         break;
     }
   } else {  // FAILSAFE

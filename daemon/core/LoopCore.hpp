@@ -198,7 +198,8 @@ class LoopCore {
   void followManoeuvre() noexcept;
   void computeMotorCommands(std::int64_t now_ns) noexcept;
   void runController(const Eigen::Quaterniond& q_setpoint, double collective_n,
-                     control::ControlProfile profile, std::int64_t now_ns) noexcept;
+                     control::ControlProfile profile, std::int64_t now_ns,
+                     bool integral_may_learn = true) noexcept;
   void allMotors(std::int16_t command) noexcept;
   /// The mean voltage the fresh ESCs report [V], 0 if none (the motor model then uses nominal).
   [[nodiscard]] double readBatteryVoltageV() const noexcept;
