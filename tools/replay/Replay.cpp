@@ -7,10 +7,10 @@
 #include <optional>
 
 #include "can/esc/EscLinkFromConfig.hpp"
-#include "records/CycleFields.hpp"
 #include "daemon/core/ImuPipeline.hpp"
 #include "daemon/core/LoopCore.hpp"
 #include "daemon/rt/SpscRing.hpp"
+#include "records/CycleFields.hpp"
 #include "tools/replay/ReplayPorts.hpp"
 
 namespace qrecover::replay {
