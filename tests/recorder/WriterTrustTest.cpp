@@ -50,5 +50,16 @@ TEST(WriterTrust, DroppedSamplesAreCountedAndEachWriterSaidOnce) {
   EXPECT_EQ(toHex(guid(0xab)), "000000000000000000000000000000ab");
 }
 
+TEST(WriterTrust, TheDaemonsSamplesBeforeItsInfoAreNoOtherWritersOnes) {
+  WriterTrust trust = trustExpecting("fnv1a64:1");
+  EXPECT_TRUE(trust.dropped(guid(3)));  // the daemon's first State_, ahead of its Info_
+  EXPECT_FALSE(trust.dropped(guid(3)));
+  EXPECT_TRUE(trust.dropped(guid(9)));  // a stranger
+  EXPECT_TRUE(trust.onInfo(guid(3), "fnv1a64:1", 100));
+  EXPECT_EQ(trust.droppedSamples(), 1U);
+  EXPECT_EQ(trust.droppedWriters(), 1U);
+  EXPECT_EQ(trust.droppedBeforeInfo(), 2U);
+}
+
 }  // namespace
 }  // namespace qrecover::recorder

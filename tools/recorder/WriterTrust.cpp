@@ -20,6 +20,11 @@ bool WriterTrust::onInfo(const ParticipantGuid& participant, const std::string& 
   }
   daemon_ = participant;
   refused_.erase(participant);
+  if (const auto early = dropped_from_.find(participant); early != dropped_from_.end()) {
+    dropped_before_info_ += early->second;
+    dropped_samples_ -= early->second;
+    dropped_from_.erase(early);
+  }
   return true;
 }
 
@@ -29,7 +34,7 @@ void WriterTrust::daemonGone() {
 
 bool WriterTrust::dropped(const ParticipantGuid& participant) {
   ++dropped_samples_;
-  return dropped_from_.insert(participant).second;
+  return ++dropped_from_[participant] == 1;
 }
 
 std::string toHex(const ParticipantGuid& guid) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -48,15 +49,20 @@ class WriterTrust {
 
   /// Counts one sample dropped from `participant`; true the first time for it (say so once).
   bool dropped(const ParticipantGuid& participant);
+  /// Samples and writers dropped that never became the daemon: the other writers.
   [[nodiscard]] std::uint64_t droppedSamples() const noexcept { return dropped_samples_; }
   [[nodiscard]] std::size_t droppedWriters() const noexcept { return dropped_from_.size(); }
+  /// Samples the daemon sent before its Info_ reached the recorder (the topics' order is not
+  /// guaranteed under load): lost from its recording, but no other writer's.
+  [[nodiscard]] std::uint64_t droppedBeforeInfo() const noexcept { return dropped_before_info_; }
 
  private:
   WriterTrustChecks checks_;
   std::optional<ParticipantGuid> daemon_;
   std::set<ParticipantGuid> refused_;
-  std::set<ParticipantGuid> dropped_from_;
+  std::map<ParticipantGuid, std::uint64_t> dropped_from_;  // samples per writer
   std::uint64_t dropped_samples_ = 0;
+  std::uint64_t dropped_before_info_ = 0;
 };
 
 /// "0123...ef" of a participant's GUID, for the log.

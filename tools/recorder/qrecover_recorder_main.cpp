@@ -286,10 +286,11 @@ int main(int argc, char** argv) {
   const recorder::RecorderStats& stats = files.stats();
   std::printf("qrecover-recorder: %" PRIu64 " cycles, %" PRIu64 " events, %" PRIu64
               " gaps (%" PRIu64 " cycles), %" PRIu64 " files, %" PRIu64 " deleted, %" PRIu64
-              " write errors, %" PRIu64 " samples of %zu other writers not recorded\n",
+              " write errors, %" PRIu64 " samples of %zu other writers not recorded, %" PRIu64
+              " of the daemon's before its Info_\n",
               stats.cycles, stats.events, stats.gaps, stats.missing_cycles, stats.files_opened,
               stats.files_deleted, stats.write_errors, trust.droppedSamples(),
-              trust.droppedWriters());
+              trust.droppedWriters(), trust.droppedBeforeInfo());
   dds_delete(waitset);
   return stats.write_errors == 0 ? 0 : 1;
 }
