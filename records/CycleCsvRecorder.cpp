@@ -61,9 +61,10 @@ Column real(std::string name, F field, int precision = -1) {
   return {std::move(name),
           [field, precision](const CycleRecord& r, std::string& out) {
             char text[48];
-            const int n = precision < 0 ? std::snprintf(text, sizeof text, "%.9g", double{field(r)})
+            const int n = precision < 0 ? std::snprintf(text, sizeof text, "%.9g",
+                                                        static_cast<double>(field(r)))
                                         : std::snprintf(text, sizeof text, "%.*f", precision,
-                                                        double{field(r)});
+                                                        static_cast<double>(field(r)));
             out.append(text, n > 0 ? static_cast<std::size_t>(n) : 0U);
           },
           [field](std::string_view text, CycleRecord& r) { return parseNumber(text, field(r)); }};
@@ -247,7 +248,8 @@ std::string eventCsvLine(const EventRecord& e, std::uint64_t seq) {
       "%" PRIu64 ",%" PRId64 ",%s,%s,%s,%s,%s,%s,%s,%u,%" PRIu32 ",%" PRIu64 ",%.9g,%.9g", seq,
       e.time_ns, toString(e.kind), toString(e.reason), toString(e.from), toString(e.to),
       control::toString(e.mode_from), control::toString(e.mode_to), control::toString(e.mode_cause),
-      unsigned{e.motor}, e.request_id, e.value, double{e.peak_m_s2}, double{e.delta_v_m_s});
+      unsigned{e.motor}, e.request_id, e.value, static_cast<double>(e.peak_m_s2),
+      static_cast<double>(e.delta_v_m_s));
   return std::string(line, n > 0 ? static_cast<std::size_t>(n) : 0U);
 }
 
