@@ -166,7 +166,8 @@ const std::vector<KeySpec>& schema() {
        "Accelerometer used only while the body turns slower than this (a tumble reads thrust).",
        bind<&Config::estimator, &Estimator::accel_max_rate_deg_s>()},
       {"estimator", "boost_kp", "1/s", FloatRange{0.0, 50.0}, floatValue(10.0),
-       "Proportional gain after a long accelerometer outage (an impact), to re-converge fast.",
+       "Proportional gain after a clipped gyro or a gap in the samples (and, without the drag "
+       "model, after a long accelerometer outage), to re-converge fast.",
        bind<&Config::estimator, &Estimator::boost_kp>()},
       {"estimator", "boost_duration_s", "s", FloatRange{0.0, 5.0}, floatValue(0.5),
        "How long the boosted gain lasts once the accelerometer is accepted again.",

@@ -110,9 +110,6 @@ const AttitudeEstimate& AttitudeEstimator::update(const ImuSample& sample,
                             !sample.accel_clipped && !collision_flagged;
   if (!accel_usable) {
     ++e.accel_rejected_samples;
-    // A hit (or a mode that distrusts the accelerometer) leaves the attitude suspect; a gate
-    // that a manoeuvre fails does not.
-    flagged_since_fused_ = flagged_since_fused_ || collision_flagged || sample.accel_clipped;
   }
 
   if (!e.initialised) {
@@ -199,12 +196,13 @@ void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
   const std::int64_t now_ns = sample.time_ns;
   Eigen::Vector3d correction_rad_s = Eigen::Vector3d::Zero();
   if (accel_usable) {
-    // In flight the drag model's velocity ran on through a manoeuvre's rejection, so its
-    // correction stays true; Mahony's boost would pull the tilt toward a specific force that
-    // the acceleration turns. Only a suspect attitude (a hit, clipping, a gap) is boosted there.
+    // In flight the drag model's velocity ran on through the rejection (a manoeuvre, a hit, a
+    // tumble) and the gyro carried the attitude, so the drag correction stays true. Mahony's
+    // boost would pull the tilt onto the thrust axis, which reads level whatever the vehicle's
+    // lean, and leave the loop holding a wrong level until the slow drag loop undoes it
+    // (docs/VEHICLE.md §9). Only a clipped gyro or a gap (boost_armed_) is boosted there.
     const bool long_rejection =
-        now_ns - last_fused_ns_ > secondsToNs(config_.boost_after_rejection_s) &&
-        (!flyingWithDrag() || flagged_since_fused_);
+        now_ns - last_fused_ns_ > secondsToNs(config_.boost_after_rejection_s) && !flyingWithDrag();
     if (boost_armed_ || long_rejection) {
       boost_until_ns_ = now_ns + secondsToNs(config_.boost_duration_s);
       boost_armed_ = false;
@@ -225,7 +223,6 @@ void AttitudeEstimator::integrate(const ImuSample& sample, bool accel_usable,
     correction_rad_s = gain * tilt_error;
     e.accel_fused = true;
     last_fused_ns_ = now_ns;
-    flagged_since_fused_ = false;
   } else if (drag_.enabled()) {
     // A hit, a tumble, a hard manoeuvre: the accelerometer still measures the velocity's change.
     drag_.propagate(e.q_world_from_body, sample.accel_m_s2, dt_s);

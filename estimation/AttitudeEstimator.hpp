@@ -3,14 +3,15 @@
 // with gyro bias estimation, behaving as PX4's attitude_estimator_q does where it matters for a
 // collision (docs/REFERENCE.md §2): the accelerometer corrects the tilt only while it reads about 1
 // g, the vehicle turns slowly, no axis clipped and no collision is flagged, so across an impact and
-// the tumble after it the attitude is pure gyro integration; after a long rejection a boosted gain
-// pulls the tilt back within about 0.5 s.
+// the tumble after it the attitude is pure gyro integration; after a long rejection (without the
+// drag model) a boosted gain pulls the tilt back within about 0.5 s.
 //
 // In flight the accelerometer reads thrust and drag, not gravity: a sustained tilt that accelerates
 // the vehicle passes the gate and reads as level. With a drag model (`drag`, on by default for the
 // paper's airframe) the tilt correction in flight comes from RotorDragObserver instead: the body
 // velocity the rotor drag measures against the one the estimated attitude predicts. On the ground
-// (expected thrust below drag_min_thrust_n) and in the boost after a rejection it is Mahony's.
+// (expected thrust below drag_min_thrust_n) and in the boost after a clipped gyro or a gap it is
+// Mahony's.
 //
 // Yaw is unobservable without a magnetometer: the correction is the tilt error only (a rotation
 // about a horizontal world axis), so it never turns the heading. Gyro bias about the world
@@ -50,7 +51,8 @@ struct AttitudeEstimatorConfig {
   double boost_duration_s = 0.5;
   /// A rejection of the accelerometer longer than this arms the boost [s], range [0, 10]; so do
   /// a clipped gyro sample and a gap in the samples (the integrated attitude is then suspect).
-  /// In flight with the drag model only a rejection with a collision flag or clipping in it does.
+  /// In flight with the drag model no rejection does, a hit's neither: the gyro carried the
+  /// attitude through it, and Mahony's pull there is toward the thrust axis.
   double boost_after_rejection_s = 0.1;
   /// Limit of each axis of the gyro bias estimate [rad/s], range [0, 1]: 0.1 rad/s = 5.7 deg/s,
   /// above any MEMS gyro's zero-rate offset after calibration (ICM-42688-P: +-0.5 deg/s).
@@ -144,7 +146,6 @@ class AttitudeEstimator {
   std::int64_t last_fused_ns_ = 0;    // last sample that corrected the tilt (or init/reset)
   std::int64_t boost_until_ns_ = 0;   // boosted while time_ns < this
   bool boost_armed_ = false;          // the next fused sample starts the boost
-  bool flagged_since_fused_ = false;  // a collision flag or clipping since the last fused sample
   double bias_learn_max_sin2_ = 0.0;  // sin^2(bias_learn_max_error_rad)
   RotorDragObserver drag_;
   double expected_thrust_n_ = 0.0;

@@ -37,14 +37,16 @@ struct Outcome {
   double max_yaw_error_deg = 0.0;
   double final_speed_error_m_s = 0.0;
   double true_speed_m_s = 0.0;
+  std::uint64_t boosted_samples = 0;
 };
 
 /// `hover_s` level in still air, then a pitch that makes `accel` north at every instant for
 /// `accel_s` (tan(pitch) = -(a + d v) / g with the true drag d = mu + c |v|), heading `yaw_deg`.
-/// The estimator is told the thrust that flies it.
+/// The estimator is told the thrust that flies it; from `flagged_from_s` for `flagged_s` every
+/// sample comes with a collision flag (a hit's rejection, the motion unchanged).
 Outcome fly(const AttitudeEstimatorConfig& config, double accel_m_s2, double true_mu, double true_c,
             double accel_noise = kAccelNoise_m_s2, double yaw_deg = 0.0, double hover_s = 2.0,
-            double accel_s = 3.0) {
+            double accel_s = 3.0, double flagged_from_s = -1.0, double flagged_s = 0.0) {
   AttitudeEstimator estimator(config);
   SyntheticImu imu(11, accel_noise, kGyroNoise_rad_s);
   const Eigen::Quaterniond heading(Eigen::AngleAxisd(yaw_deg * kDeg, Eigen::Vector3d::UnitZ()));
@@ -67,8 +69,10 @@ Outcome fly(const AttitudeEstimatorConfig& config, double accel_m_s2, double tru
     const double thrust_per_kg =
         (kGravity_m_s2 + d * std::cos(pitch) * speed * std::sin(pitch)) / std::cos(pitch);
     estimator.setExpectedThrust(thrust_per_kg * kMass_kg);
+    const bool flagged = t >= flagged_from_s && t < flagged_from_s + flagged_s;
     const AttitudeEstimate& e = estimator.update(
-        imu.sample(i * kPeriodNs, q, Eigen::Vector3d(0.0, pitch_rate, 0.0), accel_world), false);
+        imu.sample(i * kPeriodNs, q, Eigen::Vector3d(0.0, pitch_rate, 0.0), accel_world), flagged);
+    out.boosted_samples += e.boosted ? 1U : 0U;
     out.max_tilt_error_deg = std::max(out.max_tilt_error_deg, tiltErrorDeg(e.q_world_from_body, q));
     out.max_yaw_error_deg =
         std::max(out.max_yaw_error_deg, std::abs(yawDeg(e.q_world_from_body) - yaw_deg));
@@ -112,6 +116,21 @@ TEST(DragAidedTilt, AWrongDragCoefficientLeavesAboutEpsTimesTheAcceleration) {
     // |eps| a / g = 0.09 rad = 5.2 deg in the steady state, below Mahony's 17 deg.
     EXPECT_LT(o.max_tilt_error_deg, 7.0);
   }
+}
+
+// A hit's rejection in flight ends without Mahony's boost: the gyro carried the attitude through
+// it, and the direction of f, the thrust axis, reads level while the vehicle leans and
+// accelerates. Boosted, the estimate would level onto it in some 0.3 s (6 deg off here, and the
+// loop would hold the vehicle at that lean: in the Monte Carlo most of the hits that never
+// levelled did so).
+TEST(DragAidedTilt, AHitsRejectionInFlightIsNotBoostedOntoTheThrustAxis) {
+  // 1 m/s^2 forward (a 6 deg lean at the end) with a 0.15 s rejection 1 s into it.
+  const Outcome hit =
+      fly(withDrag(), 1.0, kDragPerS, kQuadraticPerM, kAccelNoise_m_s2, 0.0, 2.0, 2.0, 3.0, 0.15);
+  std::printf("a hit's rejection at 1 m/s^2: tilt error %.2f deg, %llu samples boosted\n",
+              hit.max_tilt_error_deg, static_cast<unsigned long long>(hit.boosted_samples));
+  EXPECT_EQ(hit.boosted_samples, 0U);
+  EXPECT_LT(hit.max_tilt_error_deg, 1.0);
 }
 
 TEST(DragAidedTilt, OnTheGroundTheCorrectionIsMahonys) {
