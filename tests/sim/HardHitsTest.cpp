@@ -106,16 +106,20 @@ TEST(HardHits, AFourMetrePerSecondHeadOnHitIsDecidedWithoutTheIdlingTimeout) {
   }
 }
 
-// Below the CG the wall trips the vehicle toward itself (docs/REACHABILITY.md, "Hits below the
-// CG"). Where the tilt toward the wall stays below about 50 deg (a corner hit, a slower one, a
-// lower lever arm, an oblique one) the strategy levels it off the wall; beyond that the wall's
-// normal force pins the tilt against any differential thrust, which no controller can change.
-TEST(HardHits, BelowTheCgTheStrategyLevelsWhereTheWallDoesNotPinTheTilt) {
+// Below the CG the wall trips the vehicle toward itself (docs/REACHABILITY.md, "Hits at and
+// below the CG"). Where the tilt toward the wall stays below about 50 deg the strategy levels it
+// off the wall; beyond that the wall's normal force pins the tilt against any differential
+// thrust. The three head-on hits 4-5 cm below once got there (revision 262dbab: pinned at about
+// 61 deg); since the drag-aided tilt, the rate integral and the learnt hover thrust every hit of
+// docs/REACHABILITY.md's table levels.
+TEST(HardHits, BelowTheCgTheStrategyLevelsBeforeTheWallPinsTheTilt) {
   for (const Hit& hit :
        {Hit{.speed_m_s = 2.0, .hit_z_m = 0.02},
         Hit{.speed_m_s = 2.0, .hit_z_m = 0.04, .yaw_deg = 45.0},
         Hit{.speed_m_s = 1.0, .hit_z_m = 0.04},
-        Hit{.speed_m_s = 2.0, .incidence_deg = 30.0, .hit_z_m = 0.04, .yaw_deg = 60.0}}) {
+        Hit{.speed_m_s = 2.0, .incidence_deg = 30.0, .hit_z_m = 0.04, .yaw_deg = 60.0},
+        Hit{.speed_m_s = 2.0, .hit_z_m = 0.04}, Hit{.speed_m_s = 2.0, .hit_z_m = 0.05},
+        Hit{.speed_m_s = 3.0, .hit_z_m = 0.04}}) {
     const ExperimentResult r = fly(hit, true);
     ASSERT_TRUE(r.impact);
     EXPECT_TRUE(r.recovered) << hit.speed_m_s << " m/s, " << hit.hit_z_m << " m, " << hit.yaw_deg;
