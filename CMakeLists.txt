@@ -42,6 +42,7 @@ pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 # Install rules without a COMPONENT belong to the vehicle's package (cmake/Packaging.cmake).
 set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME qrecoverd)
+include(cmake/Install.cmake)
 
 # Every project header is included by its path from the repository root,
 # e.g. #include "can/dronecan/Frame.hpp", so an include names its module.
@@ -63,6 +64,10 @@ if(QRECOVER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# The documents beside the vehicle's programs.
+install(FILES README.md docs/OPERATIONS.md docs/CONFIG.md docs/FAULTS.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # `cpack` (tools/package): the .deb packages of what `cmake --install` installs.
 include(cmake/Packaging.cmake)

@@ -11,7 +11,9 @@
 # configured with cmake/toolchain-aarch64-linux-gnu.cmake.
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
-set(CPACK_COMPONENTS_ALL qrecoverd emulator)
+# One package per install component (cmake/Install.cmake): this file is included after every
+# install rule.
+get_cmake_property(CPACK_COMPONENTS_ALL COMPONENTS)
 set(CPACK_PACKAGE_NAME qrecover)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_CONTACT "qrecover maintainers <maintainers@users.noreply.qrecover.example>")
@@ -98,8 +100,8 @@ set(CPACK_DEBIAN_EMULATOR_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 include(CPack)
 
 # The programs the packages install, so that a tree that does not build everything (the arm64
-# cross build: tools/package) can build just these before cpack. A new program with an install
-# rule joins this list.
+# cross build: tools/package) can build just these before cpack: the list the install rules made
+# (qrecover_install_program, cmake/Install.cmake).
+get_property(qrecover_packaged_programs GLOBAL PROPERTY QRECOVER_PACKAGED_PROGRAMS)
 add_custom_target(packaged_programs)
-add_dependencies(packaged_programs qrecoverd qrecoverctl qrecover-esc qrecover-emu qrecover-recorder
-  qrecover-replay qrecover-top)
+add_dependencies(packaged_programs ${qrecover_packaged_programs})

@@ -17,6 +17,11 @@ qrecover_target_defaults(qrecover_config)
 # Private: no public header names toml++, so users of the config need not know the parser.
 target_link_libraries(qrecover_config PRIVATE tomlplusplus::tomlplusplus)
 
+# /etc/qrecover, whatever the prefix (qrecoverd's default --config is /etc/qrecover/qrecoverd.toml):
+# the shipped configuration and the guard table computed for it (reachability.guard_table is
+# relative to the config's directory). An operator's edited qrecoverd.toml is a conffile.
+install(FILES qrecoverd.toml guard_recovery.qrt DESTINATION /etc/qrecover)
+
 # Prints the schema as markdown (docs/CONFIG.md) or as the example config/qrecoverd.toml.
 add_executable(qrecover-config-doc doc_main.cpp)
 qrecover_target_defaults(qrecover-config-doc)

@@ -27,6 +27,7 @@ qrecover_shell_library(qrecover_shell)
 add_executable(qrecoverd qrecoverd_main.cpp)
 qrecover_target_defaults(qrecoverd)
 target_link_libraries(qrecoverd PRIVATE qrecover_shell)
+qrecover_install_program(qrecoverd)
 
 # The same daemon with the test hooks compiled in (QRECOVER_TEST_HOOKS in realtime/TestFaults.hpp):
 # the shell built a second time, so that no line of the hooks reaches qrecoverd. realtime/ is

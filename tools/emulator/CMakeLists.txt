@@ -19,3 +19,7 @@ add_executable(qrecover-emu qrecover_emu_main.cpp EmuCanFaults.cpp)
 qrecover_target_defaults(qrecover-emu)
 target_link_libraries(qrecover-emu PRIVATE
   qrecover_emulator qrecover_vehicle_emulator qrecover_emu_cuse qrecover_can qrecover_config)
+# For hardware-in-the-loop benches: its own package (qrecover-emu), with the scenarios.
+qrecover_install_program(qrecover-emu COMPONENT emulator)
+install(DIRECTORY scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/qrecover/scenarios
+        COMPONENT emulator FILES_MATCHING PATTERN "*.toml")

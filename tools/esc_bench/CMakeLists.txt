@@ -8,3 +8,4 @@ target_link_libraries(qrecover_esc_bench PUBLIC qrecover_esc_link PRIVATE qrecov
 add_executable(qrecover-esc qrecover_esc_main.cpp)
 qrecover_target_defaults(qrecover-esc)
 target_link_libraries(qrecover-esc PRIVATE qrecover_esc_bench qrecover_esc_link_config qrecover_can)
+qrecover_install_program(qrecover-esc)

@@ -1,3 +1,2 @@
 # qrecover-plot: a Python 3 script (Debian's python3-matplotlib), installed as it is.
-include(GNUInstallDirs)
 install(PROGRAMS qrecover-plot DESTINATION ${CMAKE_INSTALL_BINDIR})

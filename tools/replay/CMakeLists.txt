@@ -7,3 +7,4 @@ target_link_libraries(qrecover_replay PUBLIC
 add_executable(qrecover-replay qrecover_replay_main.cpp)
 qrecover_target_defaults(qrecover-replay)
 target_link_libraries(qrecover-replay PRIVATE qrecover_replay qrecover_config qrecover_cli)
+qrecover_install_program(qrecover-replay)

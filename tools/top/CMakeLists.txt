@@ -7,6 +7,4 @@ target_link_libraries(qrecover_top PUBLIC qrecover_telemetry)
 add_executable(qrecover-top qrecover_top_main.cpp)
 qrecover_target_defaults(qrecover-top)
 target_link_libraries(qrecover-top PRIVATE qrecover_top qrecover_config qrecover_cli)
-
-include(GNUInstallDirs)
-install(TARGETS qrecover-top RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+qrecover_install_program(qrecover-top)
