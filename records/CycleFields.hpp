@@ -3,13 +3,14 @@
 // CSV columns (name, format), its member of the DDS type Cycle_ (telemetry/qrecover_msgs.idl),
 // its unit and how qrecover-replay compares it. The CSV writer and reader
 // (records/CycleCsvRecorder), the DDS mapping (telemetry/RecordMapping), the replay's
-// comparison (tools/replay/Replay) and the field table of docs/TELEMETRY.md come from it;
-// tests/telemetry/cycle_fields_test.cpp fails when the IDL or the docs disagree with it.
+// comparison (tools/replay/Replay) and the readers' field table (CycleFieldsDoc.hpp, generated
+// into build/docs/cycle-fields.md) come from it; tests/telemetry/cycle_fields_test.cpp fails
+// when the IDL disagrees with it.
 //
 // Adding a field: the member in Records.hpp, a row at the end of QRECOVER_CYCLE_FIELDS (its DDS
-// index the next number), the member at the end of Cycle_ in the IDL, and the row the docs test
-// prints into docs/TELEMETRY.md. The CSV gets its columns at the end, the DDS type its member at
-// the end: readers that find columns by name, or read an older Cycle_, are not disturbed.
+// index the next number) and the member at the end of Cycle_ in the IDL: three files. The CSV
+// gets its columns at the end, the DDS type its member at the end: readers that find columns by
+// name, or read an older Cycle_, are not disturbed.
 #include <array>
 #include <cstddef>
 #include <string>

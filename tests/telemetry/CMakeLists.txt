@@ -9,7 +9,7 @@ target_link_libraries(telemetry_listener PRIVATE qrecover_msgs)
 qrecover_add_gtest(telemetry_test
   SOURCES cycle_fields_test.cpp cycle_formats_test.cpp dds_publisher_test.cpp dds_start_test.cpp
           dds_telemetry_test.cpp loop_health_test.cpp
-  LIBS qrecover_telemetry qrecover_realtime qrecover_records
+  LIBS qrecover_telemetry qrecover_realtime qrecover_records qrecover_cycle_fields_doc
   LABELS unit)
 target_compile_definitions(telemetry_test PRIVATE QRECOVER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
