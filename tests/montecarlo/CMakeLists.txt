@@ -1,7 +1,7 @@
 # The Monte Carlo envelope tool (tools/montecarlo): sampling, statistics, and a small sweep on the
 # loop core and the plant asserting the envelope claims.
 qrecover_add_gtest(montecarlo_test
-  SOURCES EnvelopeTest.cpp SummaryTest.cpp SmallSweepTest.cpp AfterTheHitTest.cpp
+  SOURCES EnvelopeTest.cpp SummaryTest.cpp SmallSweepTest.cpp AfterTheHitTest.cpp ShardTest.cpp
   LIBS qrecover_montecarlo
   LABELS unit)
 
@@ -12,8 +12,16 @@ add_test(NAME qrecover_montecarlo_refuses_zero_runs
   COMMAND ${expect} 2 "--runs: 0 is not a number >= 1" $<TARGET_FILE:qrecover-montecarlo> --runs 0)
 add_test(NAME qrecover_montecarlo_refuses_a_count_that_is_no_integer
   COMMAND ${expect} 2 "--threads" $<TARGET_FILE:qrecover-montecarlo> --threads 1.5)
+add_test(NAME qrecover_montecarlo_refuses_a_shard_beyond_its_count
+  COMMAND ${expect} 2 "--shard: 4/4 is not K/N with 0 <= K < N" $<TARGET_FILE:qrecover-montecarlo>
+          --shard 4/4 --shard-file unused)
+add_test(NAME qrecover_montecarlo_merge_takes_the_campaign_from_its_shards
+  COMMAND ${expect} 2 "--runs excludes --merge" $<TARGET_FILE:qrecover-montecarlo>
+          --merge unused --runs 5)
 add_test(NAME qrecover_montecarlo_help
   COMMAND ${expect} 0 "usage: qrecover-montecarlo" $<TARGET_FILE:qrecover-montecarlo> --help)
 set_tests_properties(qrecover_montecarlo_refuses_zero_runs
   qrecover_montecarlo_refuses_a_count_that_is_no_integer qrecover_montecarlo_help
+  qrecover_montecarlo_refuses_a_shard_beyond_its_count
+  qrecover_montecarlo_merge_takes_the_campaign_from_its_shards
   PROPERTIES LABELS unit)

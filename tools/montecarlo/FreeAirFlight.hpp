@@ -27,6 +27,7 @@ struct FreeAirResult {
   double peak_residual_m_s2 = 0.0;  ///< the detector's horizontal residual, max after release
   double peak_rate_deg_s = 0.0;     ///< |omega| after the release, truth
   double peak_tilt_deg = 0.0;       ///< after the release, truth
+  bool operator==(const FreeAirResult&) const = default;
 };
 
 FreeAirResult runFreeAir(const FreeAirSpec& spec);

@@ -88,18 +88,22 @@ void parallelFor(std::size_t count, unsigned threads, const std::function<void(s
 
 SweepResult runSweep(const SweepSpec& spec) {
   SweepResult result;
-  result.collisions.resize(spec.runs);
-  result.free_air.resize(spec.free_air_runs);
   for (std::size_t i = 0; i < spec.runs; ++i) {
-    result.collisions[i].sample = drawSample(spec.seed, Stream::kCollision, i, spec.ranges);
+    if (spec.shard.owns(i)) {
+      result.collisions.emplace_back().sample =
+          drawSample(spec.seed, Stream::kCollision, i, spec.ranges);
+    }
   }
   for (std::size_t i = 0; i < spec.free_air_runs; ++i) {
-    result.free_air[i].sample = drawSample(spec.seed, Stream::kFreeAir, i, spec.ranges);
+    if (spec.shard.owns(i)) {
+      result.free_air.emplace_back().sample =
+          drawSample(spec.seed, Stream::kFreeAir, i, spec.ranges);
+    }
   }
   // Job j: collision sample j / 2 with the strategy (even j) or the baseline (odd j), then the
   // free-air runs. Each job writes its own slot only.
-  const std::size_t collision_jobs = 2 * spec.runs;
-  const std::size_t total = collision_jobs + spec.free_air_runs;
+  const std::size_t collision_jobs = 2 * result.collisions.size();
+  const std::size_t total = collision_jobs + result.free_air.size();
   std::mutex progress_mutex;
   std::size_t done = 0;
   parallelFor(total, spec.threads, [&](std::size_t j) {

@@ -35,6 +35,7 @@ struct RunOutcome {
   bool detected = false;
   double detection_delay_s = -1.0;  ///< impact to the automaton's COLLISION [s], -1: none
   std::string modes;                ///< e.g. "NORMAL>COLLISION>IDLING>RECOVERY>NORMAL"
+  bool operator==(const RunOutcome&) const = default;
 };
 
 /// One sample flown both ways.
@@ -49,19 +50,28 @@ struct FreeAirRun {
   FreeAirResult result;
 };
 
+/// The draws shard `index` of `count` flies: i % count == index, of both streams (Shard.hpp).
+struct Shard {
+  std::size_t index = 0;
+  std::size_t count = 1;
+  [[nodiscard]] bool owns(std::size_t draw) const noexcept { return draw % count == index; }
+  bool operator==(const Shard&) const = default;
+};
+
 struct SweepSpec {
   std::uint64_t seed = 1;           ///< base seed of both streams
   std::size_t runs = 1000;          ///< collision samples (each flown twice)
   std::size_t free_air_runs = 200;  ///< no-collision runs (with the strategy's config)
   unsigned threads = 2;             ///< worker threads, >= 1
   EnvelopeRanges ranges;            ///< what the draws span (default: the imperfect vehicle)
+  Shard shard;                      ///< the draws flown (default: all)
   /// Called after each finished run with (done, total), from the workers, serialised.
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
 struct SweepResult {
-  std::vector<SampleRuns> collisions;  ///< by sample index
-  std::vector<FreeAirRun> free_air;    ///< by run index
+  std::vector<SampleRuns> collisions;  ///< by sample index (a shard's draws only)
+  std::vector<FreeAirRun> free_air;    ///< by run index (a shard's draws only)
 };
 
 /// Flies one collision sample with the strategy (recovery on) or the baseline.

@@ -11,6 +11,12 @@
 //
 //   qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] [--threads N] [--nominal]
 //                       [--markdown FILE] [--csv FILE] [--file RESULTS] [--no-record]
+//                       [--shard K/N --shard-file FILE | --merge FILE...]
+//
+// A campaign over many machines (Shard.hpp, docs/OPERATIONS.md): `--shard K/N --shard-file F`
+// flies the draws of shard K of N and writes them into F (no tables, nothing recorded);
+// `--merge F...` reads every shard of a campaign and prints, writes and records what the
+// unsharded run would have, bit for bit.
 
 #include <unistd.h>
 
@@ -25,10 +31,12 @@
 #include <iterator>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tools/bench_results/BuildPaths.hpp"
 #include "tools/bench_results/ResultsFile.hpp"
 #include "tools/cli/CommandLine.hpp"
+#include "tools/montecarlo/Shard.hpp"
 #include "tools/montecarlo/Summary.hpp"
 #include "tools/montecarlo/Sweep.hpp"
 
@@ -46,6 +54,8 @@ struct Options {
   std::string csv;
   std::string file = qrecover::bench::defaultResultsPath().string();
   bool record = true;
+  std::string shard_file;                ///< with --shard: where its draws go
+  std::vector<std::string> merge_files;  ///< --merge: the campaign's shard files
 };
 
 // Figures from a debug or sanitizer build are not recorded (bench/README.md): they would not
@@ -68,7 +78,8 @@ const char* unrepresentativeBuild() {
 const char* const kUsage =
     "usage: qrecover-montecarlo [--runs N] [--no-collision-runs N] [--seed S] [--threads N]\n"
     "                           [--nominal] [--markdown FILE] [--csv FILE] [--file RESULTS]\n"
-    "                           [--no-record]\n";
+    "                           [--no-record]\n"
+    "                           [--shard K/N --shard-file FILE | --merge FILE...]\n";
 
 // The command line into `options`; the exit status when the program is not to go on.
 std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
@@ -85,7 +96,21 @@ std::optional<int> parseCommandLine(int argc, char** argv, Options& options) {
   app.add_option("--markdown", options.markdown);
   app.add_option("--csv", options.csv);
   app.add_option("--file", options.file);
+  std::string shard;
+  CLI::Option* shard_option = app.add_option("--shard", shard)->check([](const std::string& text) {
+    return qrecover::montecarlo::parseShard(text) ? std::string()
+                                                  : text + " is not K/N with 0 <= K < N";
+  });
+  CLI::Option* shard_file = app.add_option("--shard-file", options.shard_file);
+  shard_option->needs(shard_file);
+  shard_file->needs(shard_option);
+  CLI::Option* merge = app.add_option("--merge", options.merge_files)->expected(1, -1);
+  merge->excludes(shard_option)->excludes("--runs")->excludes("--seed")->excludes("--nominal");
+  merge->excludes("--no-collision-runs");
   const qrecover::cli::Parsed parsed = qrecover::cli::parse(app, argc, argv);
+  if (const auto s = qrecover::montecarlo::parseShard(shard)) {
+    options.sweep.shard = *s;
+  }
   options.record = !no_record;
   options.sweep.threads = static_cast<unsigned>(std::min<std::uint64_t>(threads, 256));
   if (options.nominal) {
@@ -227,11 +252,58 @@ void record(const Options& options, const EnvelopeSummary& summary, double wall_
   results.record(benchmark, "runs", "runs", static_cast<double>(options.sweep.runs));
   results.record(benchmark, "no_collision_runs", "runs",
                  static_cast<double>(options.sweep.free_air_runs));
-  results.record(benchmark, "wall_time_s", "s", std::round(wall_s * 10.0) / 10.0);
-  results.record(benchmark, "threads", "threads", static_cast<double>(options.sweep.threads));
+  if (wall_s >= 0.0) {  // a merge has no wall time of its own: the shards' stays as it was
+    results.record(benchmark, "wall_time_s", "s", std::round(wall_s * 10.0) / 10.0);
+    results.record(benchmark, "threads", "threads", static_cast<double>(options.sweep.threads));
+  }
   results.save();
   std::printf("recorded in %s (revision %s)\n", results.path().c_str(),
               results.context().gitRevision.c_str());
+}
+
+// The tables, the files and the figures of a whole campaign's sweep (flown here or merged);
+// wall_s < 0: merged, no wall time of its own.
+int report(const Options& options, const SweepResult& sweep, double wall_s) {
+  const EnvelopeSummary summary = qrecover::montecarlo::summarise(sweep);
+  std::printf("%s", qrecover::montecarlo::formatText(summary).c_str());
+  if (wall_s >= 0.0) {
+    std::printf("wall time %.1f s\n", wall_s);
+  }
+  bool ok = true;
+  if (!options.markdown.empty()) {
+    ok = writeFile(options.markdown, qrecover::montecarlo::formatMarkdown(summary)) && ok;
+  }
+  if (!options.csv.empty()) {
+    ok = writeFile(options.csv, csvOf(sweep)) && ok;
+  }
+  if (options.record) {
+    if (const char* why = unrepresentativeBuild()) {
+      std::fprintf(stderr, "not recorded: this is %s\n", why);
+    } else {
+      record(options, summary, wall_s);
+    }
+  }
+  return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+// --merge: the campaign's shards into the sweep; the campaign sets what the figures say.
+int mergeAndReport(Options& options) {
+  std::vector<qrecover::montecarlo::ShardFile> shards;
+  for (const std::string& path : options.merge_files) {
+    shards.push_back(qrecover::montecarlo::readShard(path));
+  }
+  const SweepResult sweep = qrecover::montecarlo::mergeShards(shards);
+  const qrecover::montecarlo::Campaign& c = shards.front().campaign;
+  options.sweep.seed = c.seed;
+  options.sweep.runs = c.runs;
+  options.sweep.free_air_runs = c.free_air_runs;
+  options.nominal = c.vehicle == "nominal";
+  std::printf(
+      "qrecover-montecarlo: %zu shards merged: %zu wall hits, %zu free-air runs, seed %llu, "
+      "%s vehicle, %s\n",
+      shards.size(), c.runs, c.free_air_runs, static_cast<unsigned long long>(c.seed),
+      c.vehicle.c_str(), c.version.c_str());
+  return report(options, sweep, -1.0);
 }
 
 int run(Options& options) {
@@ -243,13 +315,21 @@ int run(Options& options) {
       next_report = done * 100 / total + 1;
     }
   };
-  std::printf(
-      "qrecover-montecarlo: %zu wall hits x {recovery, baseline} + %zu free-air runs, "
-      "seed %llu, %u threads, %s vehicle\n",
-      options.sweep.runs, options.sweep.free_air_runs,
-      static_cast<unsigned long long>(options.sweep.seed), options.sweep.threads,
-      options.nominal ? "nominal" : "imperfect");
   try {
+    if (!options.merge_files.empty()) {
+      return mergeAndReport(options);
+    }
+    const qrecover::montecarlo::Shard& shard = options.sweep.shard;
+    std::printf(
+        "qrecover-montecarlo: %zu wall hits x {recovery, baseline} + %zu free-air runs, "
+        "seed %llu, %u threads, %s vehicle%s\n",
+        options.sweep.runs, options.sweep.free_air_runs,
+        static_cast<unsigned long long>(options.sweep.seed), options.sweep.threads,
+        options.nominal ? "nominal" : "imperfect",
+        options.shard_file.empty()
+            ? ""
+            : (", shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count))
+                  .c_str());
     const auto start = std::chrono::steady_clock::now();
     const SweepResult sweep = qrecover::montecarlo::runSweep(options.sweep);
     const double wall_s =
@@ -257,24 +337,16 @@ int run(Options& options) {
     if (terminal) {
       std::fprintf(stderr, "\n");
     }
-    const EnvelopeSummary summary = qrecover::montecarlo::summarise(sweep);
-    std::printf("%s", qrecover::montecarlo::formatText(summary).c_str());
-    std::printf("wall time %.1f s\n", wall_s);
-    bool ok = true;
-    if (!options.markdown.empty()) {
-      ok = writeFile(options.markdown, qrecover::montecarlo::formatMarkdown(summary)) && ok;
+    if (!options.shard_file.empty()) {
+      const auto campaign = qrecover::montecarlo::campaignOf(options.sweep, options.nominal);
+      const bool ok =
+          writeFile(options.shard_file, qrecover::montecarlo::formatShard(campaign, shard, sweep));
+      std::printf("%zu wall hits and %zu free-air runs into %s, wall time %.1f s\n",
+                  sweep.collisions.size(), sweep.free_air.size(), options.shard_file.c_str(),
+                  wall_s);
+      return ok ? EXIT_SUCCESS : EXIT_FAILURE;
     }
-    if (!options.csv.empty()) {
-      ok = writeFile(options.csv, csvOf(sweep)) && ok;
-    }
-    if (options.record) {
-      if (const char* why = unrepresentativeBuild()) {
-        std::fprintf(stderr, "not recorded: this is %s\n", why);
-      } else {
-        record(options, summary, wall_s);
-      }
-    }
-    return ok ? EXIT_SUCCESS : EXIT_FAILURE;
+    return report(options, sweep, wall_s);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "qrecover-montecarlo: %s\n", error.what());
     return EXIT_FAILURE;
