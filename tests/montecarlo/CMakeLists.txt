@@ -5,6 +5,13 @@ qrecover_add_gtest(montecarlo_test
   LIBS qrecover_montecarlo
   LABELS unit)
 
+# A campaign on a real single-node Slurm cluster started by the test (munged, slurmctld, slurmd;
+# root): 4 shards as a job array, the merge compared byte for byte with the unsharded run, and
+# the resumption. About 2 minutes.
+add_test(NAME slurm_campaign
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm-campaign-test $<TARGET_FILE:qrecover-montecarlo>)
+set_tests_properties(slurm_campaign PROPERTIES LABELS slurm TIMEOUT 1500)
+
 # qrecover-montecarlo's command line: a bad count refused with exit 2 and the option named, before
 # any run is flown.
 set(expect ${CMAKE_SOURCE_DIR}/tests/support/expect-run)

@@ -15,6 +15,9 @@ QRECOVER_FUZZ_PACKAGES=(clang-14 libclang-rt-14-dev)
 # ddsperf (cyclonedds-tools) and Google Benchmark (libbenchmark-dev) come with the build packages,
 # so that tools/test builds qrecover-gbench.
 QRECOVER_BENCH_PACKAGES=(rt-tests stress-ng)
+# The campaign test on a real Slurm (tests/montecarlo/slurm-campaign-test: munged, slurmctld,
+# slurmd, sbatch on this machine).
+QRECOVER_CAMPAIGN_PACKAGES=(slurm-wlm munge)
 # tools/package: dpkg-shlibdeps (dpkg-dev) and file, which CPack's Depends computation runs.
 QRECOVER_PACKAGING_PACKAGES=(dpkg-dev file)
 # The arm64 cross build (tools/package --arch arm64, tools/test): the cross compiler, the arm64
