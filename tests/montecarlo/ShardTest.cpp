@@ -19,11 +19,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Small, since ctest runs every test of the suite in a process of its own, each flying it: four
+// shards of one hit each, two of them with a free-air run and two without.
 SweepSpec smallCampaign() {
   SweepSpec spec;
   spec.seed = 7;
-  spec.runs = 8;
-  spec.free_air_runs = 4;
+  spec.runs = 4;
+  spec.free_air_runs = 2;
   spec.threads = 2;
   return spec;
 }
