@@ -12,6 +12,12 @@ add_test(NAME slurm_campaign
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm-campaign-test $<TARGET_FILE:qrecover-montecarlo>)
 set_tests_properties(slurm_campaign PROPERTIES LABELS slurm TIMEOUT 1500)
 
+# qrecover-envelope-plot (success over speed x incidence) on five hits of a sweep's CSV.
+add_test(NAME envelope_plot
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/envelope_plot_test.py)
+set_tests_properties(envelope_plot PROPERTIES LABELS unit
+  ENVIRONMENT "QRECOVER_ENVELOPE_PLOT=${CMAKE_SOURCE_DIR}/tools/montecarlo/qrecover-envelope-plot")
+
 # qrecover-montecarlo's command line: a bad count refused with exit 2 and the option named, before
 # any run is flown.
 set(expect ${CMAKE_SOURCE_DIR}/tests/support/expect-run)
