@@ -6,17 +6,8 @@
 // kCommandRefused reply carrying its request_id. No clock, no I/O: time and observations come in
 // as arguments, so the tables can be proven one row at a time.
 //
-//   DISARMED --arm [IMU ready, all ESCs fresh, no foreign master for 500 ms, the ESC bus heard
-//   quiet (listen before talking), not shut down]-->
-//   ARMED ARMED ----setpoint stream timed out / an ESC stale / the IMU lost------------------->
-//   FAILSAFE ARMED, FAILSAFE, KILLED --disarm--> DISARMED any --kill--> KILLED (zero command,
-//   ArmingStatus disarmed); arm refused (kKilled) until disarm ARMED, FAILSAFE, KILLED
-//   --shutdown--> DISARMED; arming refused (kShutdown) from then on
-//   DISARMED --resume in flight [the arm guard]--> ARMED (cause kResumedInFlight; the loop core
-//   then enters RECOVERY): only the shell sends it, at start, when its predecessor died armed in
-//   flight within the last second (docs/OPERATIONS.md)
-//   DISARMED --resume in failsafe [the arm guard]--> FAILSAFE (cause kResumedInFlight): the same
-//   for a predecessor that died in FAILSAFE; a restart never turns FAILSAFE into ARMED
+// The transitions, one row each: kTransitions in VehicleStateMachine.cpp; as a table for
+// readers: docs/ARCHITECTURE.md, "The two automata".
 //
 // FAILSAFE is left only by disarm or kill: a setpoint stream or an ESC that comes back does not
 // re-arm on its own, because the operator has not seen what went wrong. Arm in FAILSAFE is
