@@ -1,9 +1,23 @@
 # The Monte Carlo envelope tool (tools/montecarlo): sampling, statistics, and a small sweep on the
 # loop core and the plant asserting the envelope claims.
 qrecover_add_gtest(montecarlo_test
-  SOURCES EnvelopeTest.cpp SummaryTest.cpp SmallSweepTest.cpp AfterTheHitTest.cpp ShardTest.cpp
+  SOURCES EnvelopeTest.cpp SummaryTest.cpp AfterTheHitTest.cpp
   LIBS qrecover_montecarlo
   LABELS unit)
+
+# The suites that fly a sweep in their fixture (SetUpTestSuite), each as one ctest test: ctest
+# would otherwise run every test of a suite in a process of its own, each flying the sweep again.
+add_executable(montecarlo_sweep_test SmallSweepTest.cpp ShardTest.cpp)
+qrecover_target_defaults(montecarlo_sweep_test)
+target_link_libraries(montecarlo_sweep_test PRIVATE qrecover_montecarlo GTest::gtest
+  GTest::gtest_main)
+foreach(suite SmallSweep Shards)
+  add_test(NAME montecarlo_${suite} COMMAND montecarlo_sweep_test --gtest_filter=${suite}.*)
+  set_tests_properties(montecarlo_${suite} PROPERTIES LABELS unit
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FAIL_REGULAR_EXPRESSION "\\[  FAILED  \\]")
+endforeach()
+add_test(NAME montecarlo_ShardSpec COMMAND montecarlo_sweep_test --gtest_filter=ShardSpec.*)
+set_tests_properties(montecarlo_ShardSpec PROPERTIES LABELS unit)
 
 # A campaign on a real single-node Slurm cluster started by the test (munged, slurmctld, slurmd;
 # root): 4 shards as a job array, the merge compared byte for byte with the unsharded run, and
