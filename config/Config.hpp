@@ -135,6 +135,13 @@ struct Recovery {
   double no_rotation_rate_deg_s;
   // [1/s] roll and pitch rate gain while recovering
   double rate_gain;
+  // pinned to the wall: the thrust's lean toward the contact [deg], the rates below [deg/s], for
+  // [s]; the lever's release lean [deg] and its longest duration [s]
+  double pinned_tilt_deg;
+  double pinned_rate_deg_s;
+  double pinned_dwell_s;
+  double pinned_release_tilt_deg;
+  double pinned_lever_max_s;
 
   bool operator==(const Recovery&) const = default;
 };

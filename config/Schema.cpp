@@ -270,6 +270,24 @@ const std::vector<KeySpec>& schema() {
        "Rate gain k_r of roll and pitch while recovering (40: k_r x 25 ms motor lag = 1, damping "
        "0.5; the rate error must fall from 1000 to 15 deg/s within a 0.3 s flip).",
        bind<&Config::recovery, &Recovery::rate_gain>()},
+      {"recovery", "pinned_tilt_deg", "deg", FloatRange{10.0, 90.0}, floatValue(25.0),
+       "Pinned to the wall: in RECOVERY and in contact, the thrust axis leans at least this far "
+       "toward the contact (against the residual's push) ...",
+       bind<&Config::recovery, &Recovery::pinned_tilt_deg>()},
+      {"recovery", "pinned_rate_deg_s", "deg/s", FloatRange{1.0, 500.0}, floatValue(30.0),
+       "... with roll and pitch rates below this (twice the target set's) ...",
+       bind<&Config::recovery, &Recovery::pinned_rate_deg_s>()},
+      {"recovery", "pinned_dwell_s", "s", FloatRange{0.02, 2.0}, floatValue(0.2),
+       "... for this long: then one motor levers the vehicle off the wall (docs/REACHABILITY.md, "
+       "the lever).",
+       bind<&Config::recovery, &Recovery::pinned_dwell_s>()},
+      {"recovery", "pinned_release_tilt_deg", "deg", FloatRange{0.0, 90.0}, floatValue(20.0),
+       "The lever ends once the thrust axis leans toward the wall by less than this; RECOVERY's "
+       "controller levels from there (released at 30 deg or more, vehicles went back to the wall).",
+       bind<&Config::recovery, &Recovery::pinned_release_tilt_deg>()},
+      {"recovery", "pinned_lever_max_s", "s", FloatRange{0.05, 5.0}, floatValue(1.0),
+       "Longest lever; RECOVERY's controller takes over after it.",
+       bind<&Config::recovery, &Recovery::pinned_lever_max_s>()},
 
       // [reachability]
       {"reachability", "guard_table", "", StringRule{1, 255}, stringValue("guard_recovery.qrt"),

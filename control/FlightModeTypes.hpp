@@ -21,6 +21,9 @@ enum class ModeCause : std::uint8_t {
   kReset,              ///< back to NORMAL because the vehicle was (re)armed
   kResumed,            ///< RECOVERY straight away: a restarted daemon took over in flight
   kBeyondGrid,         ///< IDLING -> RECOVERY: contact over, a rate beyond the guard's grid
+  kPinned,             ///< RECOVERY -> RECOVERY, levering: pressed still into the wall
+  kOffTheWall,         ///< levering -> RECOVERY: the lean toward the wall below the release
+  kLeverTimeout,       ///< levering -> RECOVERY after pinned_lever_max_s
 };
 
 const char* toString(FlightMode mode) noexcept;

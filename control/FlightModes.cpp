@@ -50,6 +50,12 @@ const char* toString(ModeCause cause) noexcept {
       return "resumed";
     case ModeCause::kBeyondGrid:
       return "beyond_grid";
+    case ModeCause::kPinned:
+      return "pinned";
+    case ModeCause::kOffTheWall:
+      return "off_the_wall";
+    case ModeCause::kLeverTimeout:
+      return "lever_timeout";
   }
   return "?";
 }
@@ -102,6 +108,8 @@ ModeTransition FlightModes::enter(FlightMode to, ModeCause cause, std::int64_t n
   mode_ = to;
   entered_ns_ = now_ns;
   in_target_since_ns_ = -1;
+  pinned_since_ns_ = -1;
+  levering_ = false;
   if (to == FlightMode::kCollision) {
     rotated_ = false;
   }
@@ -133,6 +141,12 @@ ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
       if (in.collision_detected) {
         return enter(FlightMode::kCollision, ModeCause::kCollisionDetected, now);
       }
+      if (levering_) {
+        return stepLever(in, in_mode_s);
+      }
+      if (pinnedFor(in) >= config_.pinned_dwell_s) {
+        return startLever(in);
+      }
       if (inTargetSet(in)) {
         if (in_target_since_ns_ < 0) {
           in_target_since_ns_ = now;
@@ -146,6 +160,49 @@ ModeTransition FlightModes::step(const FlightModeInputs& in) noexcept {
       break;
   }
   return ModeTransition{.from = mode_, .to = mode_, .cause = ModeCause::kNone};
+}
+
+bool FlightModes::pressedIntoContact(const FlightModeInputs& in) const noexcept {
+  const double push = in.residual_xy_m_s2.norm();
+  if (!in.contact_active || push <= 0.0) {
+    return false;
+  }
+  // The residual is the contact's push, away from the wall: the thrust presses against it.
+  const double toward_contact = -in.thrust_axis_world.head<2>().dot(in.residual_xy_m_s2) / push;
+  return toward_contact >= std::sin(config_.pinned_tilt_rad) &&
+         in.state.rate_rad_s.cwiseAbs().maxCoeff() <= config_.pinned_rate_rad_s;
+}
+
+ModeTransition FlightModes::startLever(const FlightModeInputs& in) noexcept {
+  const ModeTransition t = enter(FlightMode::kRecovery, ModeCause::kPinned, in.now_ns);
+  levering_ = true;
+  away_from_wall_ = in.residual_xy_m_s2.normalized();
+  return t;
+}
+
+ModeTransition FlightModes::stepLever(const FlightModeInputs& in, double in_mode_s) noexcept {
+  // The thrust axis's tilt toward the wall, signed: past level it leans away (negative), past 90
+  // deg it points down.
+  const Eigen::Vector3d& u = in.thrust_axis_world;
+  const double toward_wall = std::atan2(-u.head<2>().dot(away_from_wall_), -u.z());
+  if (toward_wall <= config_.pinned_release_tilt_rad) {
+    return enter(FlightMode::kRecovery, ModeCause::kOffTheWall, in.now_ns);
+  }
+  if (in_mode_s >= config_.pinned_lever_max_s) {
+    return enter(FlightMode::kRecovery, ModeCause::kLeverTimeout, in.now_ns);
+  }
+  return ModeTransition{.from = mode_, .to = mode_, .cause = ModeCause::kNone};
+}
+
+double FlightModes::pinnedFor(const FlightModeInputs& in) noexcept {
+  if (!pressedIntoContact(in)) {
+    pinned_since_ns_ = -1;
+    return 0.0;
+  }
+  if (pinned_since_ns_ < 0) {
+    pinned_since_ns_ = in.now_ns;
+  }
+  return secondsSince(pinned_since_ns_, in.now_ns);
 }
 
 ModeTransition FlightModes::stepCollision(const FlightModeInputs& in, double in_mode_s) noexcept {

@@ -2,7 +2,8 @@
 // The paper's hybrid collision-recovery automaton (§2.1, §3.3, Fig. 4) as explicit tables: four
 // flight modes while the vehicle is armed, one step per loop cycle, every transition an event
 // with its cause. The vehicle's own automaton (DISARMED, ARMED, FAILSAFE, KILLED; daemon/core)
-// sits above it: these modes exist only while ARMED.
+// sits above it: these modes exist only while ARMED. "levering" is a part of RECOVERY (the mode
+// the records show), entered and left by transitions RECOVERY -> RECOVERY with their causes.
 //
 //   NORMAL ----collision detected----------------------------------------------> COLLISION
 //   COLLISION --contact ended (or collision_max_s), weak or no rotation--------> RECOVERY
@@ -12,6 +13,9 @@
 //   IDLING ----idling_timeout_s------------------------------------------------> RECOVERY
 //   RECOVERY --inside the recovery target set for target_dwell_s, descent stopped--> NORMAL
 //   RECOVERY --collision detected (a second impact)---------------------------> COLLISION
+//   RECOVERY --pinned: thrust leaning into the contact, still, pinned_dwell_s--> levering
+//   levering --the lean toward the wall below pinned_release_tilt_rad------------> RECOVERY
+//   levering --pinned_lever_max_s------------------------------------------------> RECOVERY
 //   any -------resume (a restarted daemon took over in flight)----------------> RECOVERY
 //
 // Entry actions (what the loop's controller does in each mode):
@@ -25,7 +29,11 @@
 //              does not appear")
 //   IDLING     every motor at the idling throttle while the vehicle rotates freely
 //   RECOVERY   the recovery controller drives the attitude to level (recovery limits), the yaw
-//              held where it was at the collision
+//              held where it was at the collision; levering (levering()): the controller off, one
+//              motor at full thrust on its longest arm toward level, the others at the idle
+//              floor (a pinned vehicle's differentials cannot beat the wall's lever: the pair's
+//              thrust presses it in as hard), then the recovery controller again, level at the
+//              heading the lever left
 //
 // The IDLING -> RECOVERY guard is a reachable-set test behind ReachabilityGuard: in the loop, the
 // recovery capture set computed offline (control/GuardTable.hpp, docs/REACHABILITY.md); without a
@@ -123,6 +131,19 @@ struct FlightModesConfig {
   /// A collision whose roll and pitch rates stay below this [rad/s] has not rotated the vehicle:
   /// COLLISION keeps the motors' thrust and goes on to RECOVERY, never IDLING, however strong.
   double no_rotation_rate_rad_s = 60.0 * 3.14159265358979323846 / 180.0;
+  /// Pinned to the wall (docs/REACHABILITY.md, "Hits at and below the CG"): in RECOVERY, in
+  /// contact, the thrust axis's horizontal part toward the contact (against the residual's push)
+  /// at least sin(pinned_tilt_rad) [rad], range [10, 90] deg ...
+  double pinned_tilt_rad = 25.0 * 3.14159265358979323846 / 180.0;
+  /// ... roll and pitch rates below this [rad/s] ...
+  double pinned_rate_rad_s = 30.0 * 3.14159265358979323846 / 180.0;
+  /// ... for this long [s], range [0.02, 2]: then RECOVERY levers the vehicle off (levering()).
+  double pinned_dwell_s = 0.2;
+  /// The lever ends once the thrust axis leans toward the wall by less than this [rad], range
+  /// [0, 90] deg: off the wall, the recovery controller's differentials win again ...
+  double pinned_release_tilt_rad = 20.0 * 3.14159265358979323846 / 180.0;
+  /// ... or after this long [s], range [0.05, 5].
+  double pinned_lever_max_s = 1.0;
 };
 
 /// What the automaton sees each cycle.
@@ -133,6 +154,10 @@ struct FlightModeInputs {
   bool strong_collision = false;    ///< the strength estimate says IDLING
   GuardState state{};               ///< attitude and rates in tilt coordinates
   double descent_m_s = 0.0;         ///< vertical speed since the collision, down positive [m/s]
+  /// The detector's residual, horizontal world part [m/s^2]: the contact's push, away from it.
+  Eigen::Vector2d residual_xy_m_s2 = Eigen::Vector2d::Zero();
+  /// The thrust axis (body -z) in world NED, unit: up is (0, 0, -1).
+  Eigen::Vector3d thrust_axis_world{0.0, 0.0, -1.0};
 };
 
 struct ModeTransition {
@@ -179,10 +204,19 @@ class FlightModes {
   /// kept the thrust loses only what the wall gives, as a vehicle without the strategy does, and
   /// an arrest on the speed integrated through the impact would add that integral's error.
   [[nodiscard]] bool thrustWasCut() const noexcept { return thrust_cut_; }
+  /// In RECOVERY, pinned to the wall (entered with cause kPinned): the loop levers the vehicle
+  /// off with the one motor whose thrust turns it toward level on the longest arm (leverMotor()),
+  /// the others at the idle floor, until the tilt toward the wall is below
+  /// pinned_release_tilt_rad (docs/REACHABILITY.md, "Hits at and below the CG").
+  [[nodiscard]] bool levering() const noexcept { return levering_; }
 
  private:
   ModeTransition enter(FlightMode to, ModeCause cause, std::int64_t now_ns) noexcept;
   [[nodiscard]] bool inTargetSet(const FlightModeInputs& in) const noexcept;
+  [[nodiscard]] bool pressedIntoContact(const FlightModeInputs& in) const noexcept;
+  double pinnedFor(const FlightModeInputs& in) noexcept;
+  ModeTransition startLever(const FlightModeInputs& in) noexcept;
+  ModeTransition stepLever(const FlightModeInputs& in, double in_mode_s) noexcept;
   ModeTransition stepCollision(const FlightModeInputs& in, double in_mode_s) noexcept;
   ModeTransition stepIdling(const FlightModeInputs& in, double in_mode_s) noexcept;
 
@@ -191,6 +225,9 @@ class FlightModes {
   FlightMode mode_ = FlightMode::kNormal;
   std::int64_t entered_ns_ = 0;
   std::int64_t in_target_since_ns_ = -1;
+  std::int64_t pinned_since_ns_ = -1;  ///< since when RECOVERY presses into the contact, else -1
+  bool levering_ = false;              ///< see levering()
+  Eigen::Vector2d away_from_wall_ = Eigen::Vector2d::Zero();  ///< the push when it was pinned
   double guard_value_ = 0.0;
   bool rotated_ = false;     ///< since the detection, a roll or pitch rate passed no_rotation_rate
   bool thrust_cut_ = false;  ///< see thrustWasCut()

@@ -1,5 +1,6 @@
 #include "control/ThrustAllocation.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +27,24 @@ Eigen::Vector3d ThrustAllocator::torqueOf(const std::array<double, 4>& thrust_n)
     torque.z() += kYawSign.at(i) * yaw_coefficient_m_ * thrust_n.at(i);
   }
   return torque;
+}
+
+std::size_t ThrustAllocator::leverMotor(const Eigen::Vector3d& up_body) const {
+  // The rotation taking the thrust axis (body -z) toward up is about this body axis.
+  const Eigen::Vector3d thrust_axis(0.0, 0.0, -1.0);
+  const Eigen::Vector3d levelling_axis = thrust_axis.cross(up_body);
+  std::size_t best = 0;
+  double best_torque = -1e300;
+  for (std::size_t i = 0; i < 4; ++i) {
+    std::array<double, 4> alone{};
+    alone.at(i) = 1.0;
+    const double torque = torqueOf(alone).head<2>().dot(levelling_axis.head<2>());
+    if (torque > best_torque) {
+      best_torque = torque;
+      best = i;
+    }
+  }
+  return best;
 }
 
 AllocationResult ThrustAllocator::allocate(const Eigen::Vector3d& torque_n_m, double collective_n,

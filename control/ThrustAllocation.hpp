@@ -64,6 +64,12 @@ class ThrustAllocator {
   /// Body torque [N m] of four thrusts [N].
   [[nodiscard]] Eigen::Vector3d torqueOf(const std::array<double, 4>& thrust_n) const;
 
+  /// The motor (0..3) whose thrust alone turns the thrust axis toward `up_body` (the world's up
+  /// in body axes) with the largest torque. Per newton of thrust, one motor's arm about the
+  /// levelling axis reaches l (d = l / sqrt(2) at the worst heading), more than any pair, whose
+  /// thrust presses a pinned vehicle into the wall as much (docs/REACHABILITY.md).
+  [[nodiscard]] std::size_t leverMotor(const Eigen::Vector3d& up_body) const;
+
  private:
   double half_diagonal_m_;  // d = l / sqrt(2)
   double yaw_coefficient_m_;

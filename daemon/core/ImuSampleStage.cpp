@@ -152,6 +152,7 @@ void ImuSampleStage::refreshView(const ImuDriverReport& driver,
   view_.collision_in_contact = collision.in_contact;
   view_.collision_strong = collision.event.strong;
   view_.horizontal_residual_m_s2 = collision.horizontal_residual_m_s2;
+  view_.residual_xy_m_s2 = collision.residual_world_m_s2.head<2>();
   view_.collision_peak_m_s2 = collision.event.peak_m_s2;
   view_.collision_delta_v_m_s = collision.event.delta_v_m_s;
   view_.collisions = collision.events;

@@ -38,6 +38,8 @@ struct ImuView {
   double collision_peak_m_s2 = 0.0;       ///< the open (or last) event's peak
   double collision_delta_v_m_s = 0.0;     ///< the open (or last) event's velocity change
   std::uint64_t collisions = 0;           ///< events since start
+  /// The residual's [r_x, r_y] itself: the contact's push, away from the obstacle [m/s^2].
+  Eigen::Vector2d residual_xy_m_s2 = Eigen::Vector2d::Zero();
 
   // This cycle's inputs as the recording keeps them (qrecover-replay).
   bool driver_running = false;  ///< the driver read the FIFO (not resetting the sensor)

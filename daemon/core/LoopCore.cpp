@@ -86,6 +86,11 @@ LoopCoreConfig loopCoreConfigFrom(const config::Config& config) noexcept {
   core.modes.target_dwell_s = config.recovery.target_dwell_s;
   core.modes.max_descent_m_s = config.recovery.max_descent_m_s;
   core.modes.no_rotation_rate_rad_s = config.recovery.no_rotation_rate_deg_s * kDegToRad;
+  core.modes.pinned_tilt_rad = config.recovery.pinned_tilt_deg * kDegToRad;
+  core.modes.pinned_rate_rad_s = config.recovery.pinned_rate_deg_s * kDegToRad;
+  core.modes.pinned_dwell_s = config.recovery.pinned_dwell_s;
+  core.modes.pinned_release_tilt_rad = config.recovery.pinned_release_tilt_deg * kDegToRad;
+  core.modes.pinned_lever_max_s = config.recovery.pinned_lever_max_s;
   core.descent_gain_1_s = config.recovery.descent_gain;
   core.idling_command = static_cast<std::int16_t>(
       std::lround(config.recovery.idling_throttle * double{dronecan::RawCommand::kCommandMax}));
@@ -379,16 +384,22 @@ void LoopCore::runFlightModes(std::int64_t now_ns) noexcept {
                    .contact_active = imu.collision_in_contact,
                    .strong_collision = imu.collision_strong,
                    .state = control::tiltCoordinates(imu.attitude, imu.rate_rad_s),
-                   .descent_m_s = descent_m_s_});
+                   .descent_m_s = descent_m_s_,
+                   .residual_xy_m_s2 = imu.residual_xy_m_s2,
+                   .thrust_axis_world = imu.attitude * -Eigen::Vector3d::UnitZ()});
   publishModeChange(t, now_ns);
   if (t.from == control::FlightMode::kRecovery && t.to == control::FlightMode::kNormal &&
       modes_.thrustWasCut()) {
     descent_arrest_s_ = 0.0;  // RECOVERY let go below max_descent: NORMAL stops the rest
     descent_settled_s_ = 0.0;
   }
-  if (t.to == control::FlightMode::kRecovery && t.from != control::FlightMode::kRecovery) {
-    // Level with the heading the vehicle has now; the controller starts from a clean attitude
-    // memory and keeps the rate integral NORMAL learnt (the motors are the same after a hit).
+  const bool lever_ended =
+      t.cause == control::ModeCause::kOffTheWall || t.cause == control::ModeCause::kLeverTimeout;
+  if (t.to == control::FlightMode::kRecovery &&
+      (t.from != control::FlightMode::kRecovery || lever_ended)) {
+    // Level with the heading the vehicle has now (the lever turns it in yaw too); the controller
+    // starts from a clean attitude memory and keeps the rate integral NORMAL learnt (the motors
+    // are the same after a hit).
     recovery_setpoint_ = control::levelAttitudeOf(imu.attitude);
     controller_.reset();
   }
@@ -451,6 +462,16 @@ double LoopCore::readBatteryVoltageV() const noexcept {
     }
   }
   return count > 0 ? sum / count : 0.0;  // 0: the motor model falls back to nominal
+}
+
+void LoopCore::leverOffTheWall() noexcept {
+  // Pinned: one motor at full thrust on its longest arm toward level, the others at the idle
+  // floor. The controller's allocation raises the collective for torque room, and that thrust
+  // presses the vehicle into the wall more than it turns it (docs/REACHABILITY.md, the lever).
+  const Eigen::Vector3d up_body = imu_.view().attitude.conjugate() * -Eigen::Vector3d::UnitZ();
+  allMotors(config_.idle_command);
+  motor_command_.at(controller_.allocator().leverMotor(up_body)) =
+      dronecan::RawCommand::kCommandMax;
 }
 
 void LoopCore::allMotors(std::int16_t command) noexcept {
@@ -576,6 +597,10 @@ void LoopCore::computeMotorCommands(std::int64_t now_ns) noexcept {
         allMotors(config_.idling_command);
         break;
       case control::FlightMode::kRecovery:
+        if (modes_.levering()) {
+          leverOffTheWall();
+          break;
+        }
         runController(
             recovery_setpoint_,
             hover_thrust_.hoverThrustN() * (modes_.thrustWasCut() ? descentArrestFactor() : 1.0),

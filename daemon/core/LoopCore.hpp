@@ -201,6 +201,7 @@ class LoopCore {
                      control::ControlProfile profile, std::int64_t now_ns,
                      bool integral_may_learn = true) noexcept;
   void allMotors(std::int16_t command) noexcept;
+  void leverOffTheWall() noexcept;
   /// The mean voltage the fresh ESCs report [V], 0 if none (the motor model then uses nominal).
   [[nodiscard]] double readBatteryVoltageV() const noexcept;
   void sendRawCommand() noexcept;

@@ -3,6 +3,7 @@
 // coordinates the guard works in.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "control/FlightModes.hpp"
@@ -202,6 +203,95 @@ TEST(FlightModes, ASecondImpactDuringRecoveryIsACollisionAgain) {
   EXPECT_EQ(again.from, FlightMode::kRecovery);
   EXPECT_EQ(again.to, FlightMode::kCollision);
   EXPECT_EQ(again.cause, ModeCause::kCollisionDetected);
+}
+
+// Pinned: the wall pushes the vehicle toward +y (the residual), its thrust axis leans toward the
+// wall (-y) by lean_deg, the rates are still.
+struct Pinned {
+  double lean_deg = 86.0;
+  double rate_deg_s = 0.0;
+  bool contact = true;
+  double push_m_s2 = 60.0;
+};
+
+ModeTransition stepPinned(Rig& r, const Pinned& p) {
+  r.t += kMs;
+  const double lean = p.lean_deg * kDeg;
+  return r.modes.step({.now_ns = r.t,
+                       .contact_active = p.contact,
+                       .state = rolled(p.lean_deg, p.rate_deg_s),
+                       .residual_xy_m_s2 = {0.0, p.push_m_s2},
+                       .thrust_axis_world = {0.0, -std::sin(lean), -std::cos(lean)}});
+}
+
+void toRecovery(Rig& r) {
+  r.step(true, true, false, level());
+  r.step(false, false, false, rolled(40, 100));
+  ASSERT_EQ(r.modes.mode(), FlightMode::kRecovery);
+}
+
+TEST(FlightModes, PinnedToTheWallLeversUntilTheLeanTowardItIsBelowTheRelease) {
+  Rig r;
+  toRecovery(r);
+  for (int cycle = 0; cycle < 200; ++cycle) {  // pinned_dwell_s = 0.2 from the first
+    ASSERT_EQ(stepPinned(r, {}).cause, ModeCause::kNone) << cycle;
+  }
+  const ModeTransition pinned = stepPinned(r, {});
+  EXPECT_EQ(pinned.from, FlightMode::kRecovery);
+  EXPECT_EQ(pinned.to, FlightMode::kRecovery);
+  EXPECT_EQ(pinned.cause, ModeCause::kPinned);
+  EXPECT_STREQ(toString(pinned.cause), "pinned");
+  EXPECT_TRUE(r.modes.levering());
+  // The lever turns the vehicle off the wall: the contact ends, the residual with it; the wall's
+  // side was kept from the moment it was pinned.
+  EXPECT_EQ(stepPinned(r, {.lean_deg = 60.0, .rate_deg_s = 200.0, .contact = false}).cause,
+            ModeCause::kNone);
+  EXPECT_EQ(stepPinned(r, {.lean_deg = 21.0, .rate_deg_s = 300.0, .push_m_s2 = 0.0}).cause,
+            ModeCause::kNone);
+  const ModeTransition off = stepPinned(r, {.lean_deg = 19.0, .rate_deg_s = 300.0});
+  EXPECT_EQ(off.to, FlightMode::kRecovery);
+  EXPECT_EQ(off.cause, ModeCause::kOffTheWall);
+  EXPECT_STREQ(toString(off.cause), "off_the_wall");
+  EXPECT_FALSE(r.modes.levering());
+}
+
+TEST(FlightModes, NotPinnedWhileTurningLeaningAwayOrOutOfContact) {
+  const std::array<Pinned, 5> free_of_it{{
+      {.rate_deg_s = 31.0},  // turning: the recovery is working
+      {.lean_deg = 24.0},    // below pinned_tilt (25 deg)
+      {.lean_deg = -60.0},   // leaning away from the contact
+      {.contact = false},    // the detector sees no contact
+      {.push_m_s2 = 0.0},    // no push to say where the wall is
+  }};
+  for (const Pinned& p : free_of_it) {
+    Rig r;
+    toRecovery(r);
+    for (int cycle = 0; cycle < 500; ++cycle) {
+      ASSERT_EQ(stepPinned(r, p).cause, ModeCause::kNone) << p.lean_deg << " " << p.rate_deg_s;
+    }
+    EXPECT_FALSE(r.modes.levering());
+  }
+}
+
+TEST(FlightModes, ALeverEndsOnItsTimeoutOrOnAnotherImpact) {
+  Rig r;
+  toRecovery(r);
+  while (stepPinned(r, {}).cause != ModeCause::kPinned) {
+  }
+  int cycles = 0;
+  ModeTransition t;
+  while ((t = stepPinned(r, {})).cause == ModeCause::kNone && cycles < 5000) {
+    ++cycles;
+  }
+  EXPECT_EQ(cycles + 1, 1000);  // pinned_lever_max_s = 1
+  EXPECT_EQ(t.cause, ModeCause::kLeverTimeout);
+  EXPECT_STREQ(toString(t.cause), "lever_timeout");
+  EXPECT_FALSE(r.modes.levering());
+  while (stepPinned(r, {}).cause != ModeCause::kPinned) {  // still pinned: it levers again
+  }
+  EXPECT_TRUE(r.modes.levering());
+  EXPECT_EQ(r.step(true, true, false, rolled(80, 0)).to, FlightMode::kCollision);
+  EXPECT_FALSE(r.modes.levering());
 }
 
 TEST(FlightModes, ResetReturnsToNormalWithAnEventOnlyIfElsewhere) {

@@ -73,6 +73,42 @@ TEST(ThrustAllocation, SaturationKeepsRollPitchDirectionAndHoldsTheLimits) {
   EXPECT_GT(saturated, 1000);  // the draw does reach the limits
 }
 
+TEST(ThrustAllocation, TheLeverMotorTurnsTheThrustAxisTowardUpOnTheLongestArm) {
+  // up_body of a vehicle tilted by `angle` about the body axis `axis`.
+  const auto up_body = [](double angle_deg, const Eigen::Vector3d& axis) {
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(angle_deg * std::numbers::pi / 180.0, axis));
+    return Eigen::Vector3d(q.conjugate() * Eigen::Vector3d(0.0, 0.0, -1.0));
+  };
+  // The front-right corner (motor 1) is lowest when the vehicle turns about (1, -1, 0): motor 1
+  // lifts it on the whole arm, at 86 deg as at 30.
+  const Eigen::Vector3d diagonal = Eigen::Vector3d(1.0, -1.0, 0.0).normalized();
+  EXPECT_EQ(kAllocator.leverMotor(up_body(86.0, diagonal)), 0U);
+  EXPECT_EQ(kAllocator.leverMotor(up_body(30.0, diagonal)), 0U);
+  EXPECT_EQ(kAllocator.leverMotor(up_body(86.0, -diagonal)), 1U);  // rear-left low: motor 2
+  // About (-1, -1, 0) the front-left corner (motor 3) goes down; about (1, 1, 0) the rear-right
+  // (motor 4).
+  EXPECT_EQ(kAllocator.leverMotor(up_body(60.0, Eigen::Vector3d(-1.0, -1.0, 0.0).normalized())),
+            2U);
+  EXPECT_EQ(kAllocator.leverMotor(up_body(60.0, Eigen::Vector3d(1.0, 1.0, 0.0).normalized())), 3U);
+  // Whatever the axis, the chosen motor's torque toward level is the largest of the four.
+  for (double heading_deg = 0.0; heading_deg < 360.0; heading_deg += 7.0) {
+    const double h = heading_deg * std::numbers::pi / 180.0;
+    const Eigen::Vector3d axis(std::cos(h), std::sin(h), 0.0);
+    const Eigen::Vector3d up = up_body(70.0, axis);
+    const Eigen::Vector3d levelling = Eigen::Vector3d(0.0, 0.0, -1.0).cross(up);
+    const std::size_t chosen = kAllocator.leverMotor(up);
+    for (std::size_t i = 0; i < 4; ++i) {
+      std::array<double, 4> one{};
+      one.at(i) = 1.0;
+      std::array<double, 4> best{};
+      best.at(chosen) = 1.0;
+      EXPECT_GE(kAllocator.torqueOf(best).head<2>().dot(levelling.head<2>()) + 1e-12,
+                kAllocator.torqueOf(one).head<2>().dot(levelling.head<2>()))
+          << heading_deg << " " << i;
+    }
+  }
+}
+
 TEST(ThrustAllocation, YawIsDroppedFirst) {
   const ThrustLimits limits = kMotor.limits(16.0);
   // Near hover a large roll and a large yaw: roll in full, collective kept, yaw clamped.
