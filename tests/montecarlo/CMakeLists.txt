@@ -2,6 +2,7 @@
 # loop core and the plant asserting the envelope claims.
 qrecover_add_gtest(montecarlo_test
   SOURCES EnvelopeTest.cpp SummaryTest.cpp SmallSweepTest.cpp AfterTheHitTest.cpp
+  PinnedToTheWallTest.cpp
   LIBS qrecover_montecarlo
   LABELS unit)
 
