@@ -5,35 +5,10 @@
 // sits above it: these modes exist only while ARMED. "levering" is a part of RECOVERY (the mode
 // the records show), entered and left by transitions RECOVERY -> RECOVERY with their causes.
 //
-//   NORMAL ----collision detected----------------------------------------------> COLLISION
-//   COLLISION --contact ended (or collision_max_s), weak or no rotation--------> RECOVERY
-//   COLLISION --contact ended (or collision_max_s), strong and rotating--------> IDLING
-//   IDLING ----contact ended and the reachability guard holds------------------> RECOVERY
-//   IDLING ----contact ended and the state beyond the guard's grid-------------> RECOVERY
-//   IDLING ----idling_timeout_s------------------------------------------------> RECOVERY
-//   RECOVERY --inside the recovery target set for target_dwell_s, descent stopped--> NORMAL
-//   RECOVERY --collision detected (a second impact)---------------------------> COLLISION
-//   RECOVERY --pinned: thrust leaning into the contact, still, pinned_dwell_s--> levering
-//   levering --the lean toward the wall below pinned_release_tilt_rad------------> RECOVERY
-//   levering --pinned_lever_max_s------------------------------------------------> RECOVERY
-//   any -------resume (a restarted daemon took over in flight)----------------> RECOVERY
-//
-// Entry actions (what the loop's controller does in each mode):
-//   NORMAL     track the operator's attitude-and-thrust setpoint (normal limits)
-//   COLLISION  the controller's output off; every motor held at the idle floor, never stopped (a
-//              stopped sensorless motor needs about 0.1 s to restart); while the hit has not
-//              rotated the vehicle (roll and pitch rates below no_rotation_rate_rad_s since the
-//              detection) the motors keep the command they had instead (holdsThrust()): a hit
-//              at the CG's height pushes the vehicle back without turning it, and cutting the
-//              thrust then only drops it (paper §3.3: "in most crash situations the second mode
-//              does not appear")
-//   IDLING     every motor at the idling throttle while the vehicle rotates freely
-//   RECOVERY   the recovery controller drives the attitude to level (recovery limits), the yaw
-//              held where it was at the collision; levering (levering()): the controller off, one
-//              motor at full thrust on its longest arm toward level, the others at the idle
-//              floor (a pinned vehicle's differentials cannot beat the wall's lever: the pair's
-//              thrust presses it in as hard), then the recovery controller again, level at the
-//              heading the lever left
+// The transitions, one row each with its cause, and what the motors do in each mode: as tables
+// for readers in docs/ARCHITECTURE.md, "The two automata" and "The loop core and its ports"; in
+// code, step() and its stepCollision(), stepIdling(), stepLever() below, the motors in
+// LoopCore::computeMotorCommands.
 //
 // The IDLING -> RECOVERY guard is a reachable-set test behind ReachabilityGuard: in the loop, the
 // recovery capture set computed offline (control/GuardTable.hpp, docs/REACHABILITY.md); without a
